@@ -1,0 +1,24 @@
+//! Wobble: a soft-body physics game demo.
+//!
+//! Conventions, everywhere in the crate and its shaders:
+//! - Units are metres, seconds and kilograms; angles are radians (scene files say degrees
+//!   where they say so in the field name).
+//! - Y is up and the world is right-handed; the ground is the x-z plane.
+//! - Matrices are column-major (glam and WGSL alike) and named by what they map:
+//!   `clip_from_world` takes a world-space point to clip space.
+//! - Clip-space depth runs 0..1 with an infinite far plane (needed by shadow volumes).
+//! - Colours in scene files are sRGB; everything past loading is linear.
+//!
+//! Data flows one way: [`scene`] (plain data) -> [`game`] (simulation state) ->
+//! [`extract`] (a CPU snapshot of one frame) -> [`render`] (the only module that uses wgpu)
+//! -> [`platform`] (browser canvas or native headless capture). [`app`] runs the
+//! fixed-timestep loop that ties them together and is shared by every platform.
+
+#![warn(missing_docs)]
+
+pub mod app;
+pub mod extract;
+pub mod game;
+pub mod platform;
+pub mod render;
+pub mod scene;

@@ -1,0 +1,180 @@
+//! The native command line.
+
+use super::headless::{flip_compare, Headless};
+use crate::scene::load_scene;
+use std::path::Path;
+
+const USAGE: &str = "usage:
+  wobble screenshot --scene NAME|FILE.json --frames N --size WxH --out FILE.png
+      render the scene after N fixed steps, exactly as the page shows it
+  wobble compare --reference A.png --actual B.png [--diff D.png] [--max-mean X] [--max-p99 Y]
+      FLIP-compare two images; prints mean and 99th percentile, fails above X or Y";
+
+/// Runs the command line; returns the exit code.
+pub fn main() -> i32 {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("screenshot") => screenshot(&Flags::parse(&args[1..])),
+        Some("compare") => compare(&Flags::parse(&args[1..])),
+        Some("help" | "--help" | "-h") => {
+            println!("{USAGE}");
+            Ok(())
+        }
+        Some(other) => Err(format!("unknown command `{other}`\n{USAGE}")),
+        None => Err(USAGE.to_owned()),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(message) => {
+            eprintln!("wobble: {message}");
+            1
+        }
+    }
+}
+
+/// `--name value` pairs and bare `--switch`es.
+struct Flags<'a> {
+    pairs: Vec<(&'a str, Option<&'a str>)>,
+}
+
+impl<'a> Flags<'a> {
+    fn parse(args: &'a [String]) -> Result<Self, String> {
+        let mut pairs = Vec::new();
+        let mut i = 0;
+        while i < args.len() {
+            let Some(name) = args[i].strip_prefix("--") else {
+                return Err(format!("unexpected argument `{}`", args[i]));
+            };
+            let value = args
+                .get(i + 1)
+                .filter(|v| !v.starts_with("--"))
+                .map(String::as_str);
+            i += if value.is_some() { 2 } else { 1 };
+            pairs.push((name, value));
+        }
+        Ok(Self { pairs })
+    }
+
+    fn get(&self, name: &str) -> Option<&'a str> {
+        self.pairs
+            .iter()
+            .find(|(n, _)| *n == name)
+            .and_then(|(_, v)| *v)
+    }
+
+    fn require(&self, name: &str) -> Result<&'a str, String> {
+        self.get(name)
+            .ok_or_else(|| format!("missing --{name}\n{USAGE}"))
+    }
+
+    fn number<T: std::str::FromStr>(&self, name: &str) -> Result<Option<T>, String> {
+        self.get(name)
+            .map(|v| {
+                v.parse()
+                    .map_err(|_| format!("--{name} `{v}` is not a valid number"))
+            })
+            .transpose()
+    }
+}
+
+fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("--size `{text}` must be WxH with both in 1..=8192, e.g. 640x360");
+    let (w, h) = text.split_once('x').ok_or_else(bad)?;
+    let w: u32 = w.parse().map_err(|_| bad())?;
+    let h: u32 = h.parse().map_err(|_| bad())?;
+    match (1..=8192).contains(&w) && (1..=8192).contains(&h) {
+        true => Ok((w, h)),
+        false => Err(bad()),
+    }
+}
+
+fn screenshot(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
+    let flags = flags.as_ref().map_err(Clone::clone)?;
+    let scene = load_scene(flags.require("scene")?).map_err(|e| e.to_string())?;
+    let steps: u32 = flags.number("frames")?.ok_or("missing --frames")?;
+    let (width, height) = parse_size(flags.require("size")?)?;
+    let out = flags.require("out")?;
+    let mut headless = Headless::new().map_err(|e| e.to_string())?;
+    let image = headless
+        .render_scene(scene, steps, width, height)
+        .map_err(|e| e.to_string())?;
+    image
+        .save(out)
+        .map_err(|e| format!("{out}: cannot write: {e}"))?;
+    println!(
+        "wrote {out} ({width}x{height}, {steps} steps, {} on {})",
+        headless.ctx.adapter_name(),
+        headless.ctx.backend_name()
+    );
+    Ok(())
+}
+
+fn read_png(path: &str) -> Result<image::RgbaImage, String> {
+    image::open(Path::new(path))
+        .map(|i| i.to_rgba8())
+        .map_err(|e| format!("{path}: {e}"))
+}
+
+fn compare(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
+    let flags = flags.as_ref().map_err(Clone::clone)?;
+    let reference = read_png(flags.require("reference")?)?;
+    let actual = read_png(flags.require("actual")?)?;
+    let report = flip_compare(&reference, &actual)?;
+    let colours: std::collections::BTreeSet<[u8; 4]> = actual.pixels().map(|p| p.0).collect();
+    println!(
+        "flip mean={:.5} p99={:.5} max={:.5} actual_colours={}",
+        report.mean,
+        report.p99,
+        report.max,
+        colours.len()
+    );
+    if let Some(path) = flags.get("diff") {
+        report
+            .diff
+            .save(path)
+            .map_err(|e| format!("{path}: cannot write: {e}"))?;
+    }
+    let limits = [
+        ("mean", report.mean, "max-mean"),
+        ("99th percentile", report.p99, "max-p99"),
+    ];
+    for (what, value, flag) in limits {
+        if let Some(limit) = flags.number::<f32>(flag)? {
+            // Written so that a NaN score fails too.
+            if value.partial_cmp(&limit) != Some(std::cmp::Ordering::Less) && value != limit {
+                return Err(format!(
+                    "images differ: FLIP {what} {value:.5} is above {limit}"
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn size_must_be_positive_and_bounded() {
+        assert_eq!(parse_size("640x360"), Ok((640, 360)));
+        assert!(parse_size("0x10").is_err());
+        assert!(parse_size("10").is_err());
+        assert!(parse_size("99999x10").is_err());
+    }
+
+    #[test]
+    fn flags_pair_names_with_values() {
+        let args: Vec<String> = ["--frames", "12", "--quick"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        let flags = Flags::parse(&args).expect("parses");
+        assert_eq!(flags.number::<u32>("frames"), Ok(Some(12)));
+        assert_eq!(flags.get("quick"), None);
+        assert!(flags
+            .number::<u32>("missing")
+            .expect("absent is fine")
+            .is_none());
+    }
+}

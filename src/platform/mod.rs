@@ -1,0 +1,23 @@
+//! Platform shells. All `cfg(target_arch = "wasm32")` code of the crate lives here.
+//!
+//! - `web` (wasm32): the wasm-bindgen API the page's JavaScript drives.
+//! - [`headless`] (native): offscreen capture, image comparison, and the command line.
+
+#[cfg(not(target_arch = "wasm32"))]
+pub mod cli;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod headless;
+#[cfg(target_arch = "wasm32")]
+mod web;
+
+/// Entry point of the `wobble` binary; returns the process exit code.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn run_cli() -> i32 {
+    cli::main()
+}
+
+/// The binary does nothing on wasm32: the page starts the app through the wasm-bindgen API.
+#[cfg(target_arch = "wasm32")]
+pub fn run_cli() -> i32 {
+    0
+}

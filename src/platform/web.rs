@@ -1,0 +1,170 @@
+//! The browser shell: a wasm-bindgen API that the page's JavaScript drives
+//! (`web/main.js` owns the canvas, resizes and the requestAnimationFrame loop).
+
+use crate::app::{App, LoopConfig};
+use crate::extract::ExtractedFrame;
+use crate::game::InputState;
+use crate::render::{GpuContext, Renderer};
+use crate::scene::load_scene;
+use wasm_bindgen::prelude::*;
+
+const NO_ADAPTER_HINT: &str = "this browser offers no WebGPU adapter \
+    (try a current Chrome, Edge or Firefox, or enable WebGPU in its settings)";
+
+/// A running Wobble in one canvas.
+#[wasm_bindgen]
+pub struct Wobble {
+    app: App,
+    ctx: GpuContext,
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    view_format: wgpu::TextureFormat,
+    renderer: Renderer,
+    frame: ExtractedFrame,
+    input: InputState,
+    last_ms: Option<f64>,
+    rendered_frames: u64,
+    scene_name: String,
+}
+
+/// Starts `scene` (a built-in name) in `canvas`. `step_limit` (from the page's `?steps=N`)
+/// stops the simulation after that many fixed steps, so tests see a known frame.
+#[wasm_bindgen(js_name = startWobble)]
+pub async fn start_wobble(
+    canvas: web_sys::HtmlCanvasElement,
+    scene: String,
+    step_limit: Option<f64>,
+) -> Result<Wobble, JsError> {
+    console_error_panic_hook::set_once();
+    let scene = load_scene(&scene).map_err(|e| JsError::new(&e.to_string()))?;
+    let scene_name = scene.name.clone();
+    let (width, height) = (canvas.width().max(1), canvas.height().max(1));
+    let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+        backends: wgpu::Backends::BROWSER_WEBGPU,
+        ..wgpu::InstanceDescriptor::new_without_display_handle()
+    });
+    let surface = instance
+        .create_surface(wgpu::SurfaceTarget::Canvas(canvas))
+        .map_err(|e| JsError::new(&format!("cannot use the canvas for WebGPU: {e}")))?;
+    let ctx = GpuContext::new(instance, Some(&surface), NO_ADAPTER_HINT)
+        .await
+        .map_err(|e| JsError::new(&e.to_string()))?;
+    let caps = surface.get_capabilities(&ctx.adapter);
+    // Canvases offer non-sRGB formats; draw through an sRGB view of them, as the native
+    // capture does, so both encode colour identically.
+    let format = caps
+        .formats
+        .iter()
+        .copied()
+        .find(|f| !f.is_srgb())
+        .or_else(|| caps.formats.first().copied())
+        .ok_or_else(|| JsError::new("the canvas offers no texture format"))?;
+    let view_format = format.add_srgb_suffix();
+    let config = wgpu::SurfaceConfiguration {
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+        format,
+        color_space: Default::default(),
+        width,
+        height,
+        present_mode: wgpu::PresentMode::Fifo,
+        desired_maximum_frame_latency: 2,
+        alpha_mode: wgpu::CompositeAlphaMode::Opaque,
+        view_formats: vec![view_format],
+    };
+    surface.configure(&ctx.device, &config);
+    let renderer = Renderer::new(&ctx.device, view_format);
+    let mut app = App::new(scene, LoopConfig::default());
+    app.set_step_limit(
+        step_limit
+            .filter(|s| s.is_finite() && *s >= 0.0)
+            .map(|s| s as u64),
+    );
+    Ok(Wobble {
+        app,
+        ctx,
+        surface,
+        config,
+        view_format,
+        renderer,
+        frame: ExtractedFrame::default(),
+        input: InputState::default(),
+        last_ms: None,
+        rendered_frames: 0,
+        scene_name,
+    })
+}
+
+#[wasm_bindgen]
+impl Wobble {
+    /// The canvas's drawing buffer changed size (CSS size times devicePixelRatio).
+    /// Zero sizes are remembered and draw nothing until the canvas has area again.
+    pub fn resize(&mut self, width: u32, height: u32) {
+        self.config.width = width;
+        self.config.height = height;
+        if width > 0 && height > 0 {
+            self.surface.configure(&self.ctx.device, &self.config);
+        }
+    }
+
+    /// Camera orbit by a pointer drag, radians.
+    pub fn orbit(&mut self, yaw: f32, pitch: f32) {
+        self.input.orbit += glam::Vec2::new(yaw, pitch);
+    }
+
+    /// Camera zoom steps (mouse wheel).
+    pub fn zoom(&mut self, steps: f32) {
+        self.input.zoom += steps;
+    }
+
+    /// One animation frame at `now_ms` (the requestAnimationFrame timestamp).
+    pub fn frame(&mut self, now_ms: f64) {
+        let dt = self.last_ms.map_or(0.0, |last| (now_ms - last) / 1000.0);
+        self.last_ms = Some(now_ms);
+        self.app.frame(dt, &self.input);
+        self.input = InputState::default();
+        let (width, height) = (self.config.width, self.config.height);
+        if width == 0 || height == 0 {
+            return;
+        }
+        let texture = match self.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(t)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
+            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                self.surface.configure(&self.ctx.device, &self.config);
+                return;
+            }
+            _ => return,
+        };
+        let view = texture.texture.create_view(&wgpu::TextureViewDescriptor {
+            format: Some(self.view_format),
+            ..Default::default()
+        });
+        self.app
+            .extract(width as f32 / height as f32, &mut self.frame);
+        self.renderer.render(
+            &self.ctx.device,
+            &self.ctx.queue,
+            &self.frame,
+            &view,
+            (width, height),
+        );
+        self.ctx.queue.present(texture);
+        self.rendered_frames += 1;
+    }
+
+    /// Read-only numbers for tests and the HUD.
+    pub fn stats(&self) -> Result<JsValue, JsError> {
+        let stats = js_sys::Object::new();
+        let set = |key: &str, value: JsValue| js_sys::Reflect::set(&stats, &key.into(), &value);
+        let js_err = |_| JsError::new("cannot build the stats object");
+        set("frame", (self.rendered_frames as f64).into()).map_err(js_err)?;
+        set("steps", (self.app.steps() as f64).into()).map_err(js_err)?;
+        set("simTime", self.app.sim_time().into()).map_err(js_err)?;
+        set("scene", self.scene_name.clone().into()).map_err(js_err)?;
+        set("adapter", self.ctx.adapter_name().into()).map_err(js_err)?;
+        set("backend", self.ctx.backend_name().into()).map_err(js_err)?;
+        set("width", self.config.width.into()).map_err(js_err)?;
+        set("height", self.config.height.into()).map_err(js_err)?;
+        Ok(stats.into())
+    }
+}

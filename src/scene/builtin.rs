@@ -1,0 +1,12 @@
+//! Scenes compiled into the binary, so the page and the native tools share them.
+
+/// Built-in scenes: name and JSON text (from `assets/scenes/`).
+pub const BUILTIN_SCENES: &[(&str, &str)] =
+    &[("basic", include_str!("../../assets/scenes/basic.json"))];
+
+pub(super) fn builtin_scene_text(name: &str) -> Option<&'static str> {
+    BUILTIN_SCENES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, text)| *text)
+}

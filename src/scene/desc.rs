@@ -1,0 +1,140 @@
+//! The scene file format. Every field is plain data; `load` validates it.
+
+use serde::Deserialize;
+
+/// A whole scene: what the page and the screenshot tool build a world from.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SceneDesc {
+    /// Short name, shown in stats and used by `--scene`.
+    pub name: String,
+    /// Where the camera starts.
+    pub camera: CameraDesc,
+    /// The directional light.
+    pub sun: SunDesc,
+    /// Hemisphere ambient light.
+    pub ambient: AmbientDesc,
+    /// The ground plane.
+    pub ground: GroundDesc,
+    /// Simulation settings.
+    #[serde(default)]
+    pub world: WorldDesc,
+    /// Boxes: static props (walls, crates).
+    #[serde(default)]
+    pub boxes: Vec<BoxDesc>,
+    /// Spheres: static, or dynamic when they have a velocity.
+    #[serde(default)]
+    pub spheres: Vec<SphereDesc>,
+}
+
+/// A look-at camera.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CameraDesc {
+    /// Eye position, metres.
+    pub eye: [f32; 3],
+    /// Point looked at, metres.
+    pub target: [f32; 3],
+    /// Vertical field of view, degrees.
+    pub fov_y_degrees: f32,
+    /// Near plane distance, metres (the far plane is at infinity).
+    #[serde(default = "default_near")]
+    pub near: f32,
+}
+
+fn default_near() -> f32 {
+    0.1
+}
+
+/// A directional light.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SunDesc {
+    /// Direction the light travels (from the sun towards the ground).
+    pub direction: [f32; 3],
+    /// sRGB colour.
+    pub color: [f32; 3],
+    /// Multiplier on the colour.
+    pub intensity: f32,
+}
+
+/// Hemisphere ambient: sky colour from above, ground colour from below.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct AmbientDesc {
+    /// sRGB colour of light from the sky (also the background).
+    pub sky: [f32; 3],
+    /// sRGB colour of light bounced off the ground.
+    pub ground: [f32; 3],
+    /// Multiplier on both.
+    pub intensity: f32,
+}
+
+/// A square checkered ground plane at y = 0.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct GroundDesc {
+    /// Half the side length, metres.
+    pub half_size: f32,
+    /// sRGB colour.
+    pub color: [f32; 3],
+    /// Checker tile size, metres (0 = plain).
+    #[serde(default)]
+    pub tile: f32,
+}
+
+/// Simulation settings of a scene.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct WorldDesc {
+    /// Gravity, m/s^2.
+    pub gravity: [f32; 3],
+    /// Fixed simulation step, seconds.
+    pub fixed_dt: f32,
+}
+
+impl Default for WorldDesc {
+    fn default() -> Self {
+        Self {
+            gravity: [0.0, -9.81, 0.0],
+            fixed_dt: 1.0 / 120.0,
+        }
+    }
+}
+
+/// An oriented box.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BoxDesc {
+    /// Centre, metres.
+    pub centre: [f32; 3],
+    /// Half extents along the box's own axes, metres.
+    pub half_extents: [f32; 3],
+    /// Rotation about +Y, degrees.
+    #[serde(default)]
+    pub yaw_degrees: f32,
+    /// sRGB colour.
+    pub color: [f32; 3],
+}
+
+/// A sphere; with a velocity it is a dynamic ball that bounces on the ground.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SphereDesc {
+    /// Centre, metres.
+    pub centre: [f32; 3],
+    /// Radius, metres.
+    pub radius: f32,
+    /// sRGB colour.
+    pub color: [f32; 3],
+    /// Initial velocity, m/s; absent means static.
+    #[serde(default)]
+    pub velocity: Option<[f32; 3]>,
+    /// Bounce: 0 = dead, 1 = perfectly elastic.
+    #[serde(default = "default_restitution")]
+    pub restitution: f32,
+}
+
+fn default_restitution() -> f32 {
+    0.6
+}

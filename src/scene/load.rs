@@ -1,0 +1,193 @@
+//! Parsing and validating scene files.
+
+use super::builtin::{builtin_scene_text, BUILTIN_SCENES};
+use super::{SceneDesc, SceneError};
+
+/// Loads a scene by built-in name, or from a `.json` file path.
+pub fn load_scene(name_or_path: &str) -> Result<SceneDesc, SceneError> {
+    if let Some(text) = builtin_scene_text(name_or_path) {
+        return parse_scene(name_or_path, text);
+    }
+    if name_or_path.ends_with(".json") {
+        let text = std::fs::read_to_string(name_or_path).map_err(|e| SceneError::Io {
+            source_name: name_or_path.to_owned(),
+            message: e.to_string(),
+        })?;
+        return parse_scene(name_or_path, &text);
+    }
+    Err(SceneError::Unknown {
+        name: name_or_path.to_owned(),
+        known: BUILTIN_SCENES
+            .iter()
+            .map(|(name, _)| (*name).to_owned())
+            .collect(),
+    })
+}
+
+/// Parses and validates scene JSON; `source_name` appears in every error.
+pub fn parse_scene(source_name: &str, text: &str) -> Result<SceneDesc, SceneError> {
+    let scene: SceneDesc = serde_json::from_str(text).map_err(|e| SceneError::Parse {
+        source_name: source_name.to_owned(),
+        line: e.line(),
+        column: e.column(),
+        message: e.to_string(),
+    })?;
+    Validator {
+        source_name,
+        scene: &scene,
+    }
+    .run()?;
+    Ok(scene)
+}
+
+struct Validator<'a> {
+    source_name: &'a str,
+    scene: &'a SceneDesc,
+}
+
+impl Validator<'_> {
+    fn fail(&self, field: String, problem: &str) -> SceneError {
+        SceneError::Invalid {
+            source_name: self.source_name.to_owned(),
+            field,
+            problem: problem.to_owned(),
+        }
+    }
+
+    fn finite(&self, field: &str, values: &[f32]) -> Result<(), SceneError> {
+        match values.iter().all(|v| v.is_finite()) {
+            true => Ok(()),
+            false => Err(self.fail(field.to_owned(), "must be finite (no NaN or infinity)")),
+        }
+    }
+
+    fn positive(&self, field: &str, value: f32) -> Result<(), SceneError> {
+        self.finite(field, &[value])?;
+        match value > 0.0 {
+            true => Ok(()),
+            false => Err(self.fail(field.to_owned(), "must be greater than zero")),
+        }
+    }
+
+    fn colour(&self, field: &str, rgb: &[f32; 3]) -> Result<(), SceneError> {
+        self.finite(field, rgb)?;
+        match rgb.iter().all(|c| (0.0..=1.0).contains(c)) {
+            true => Ok(()),
+            false => Err(self.fail(field.to_owned(), "must have components in 0..=1")),
+        }
+    }
+
+    fn nonzero_direction(&self, field: &str, v: &[f32; 3]) -> Result<(), SceneError> {
+        self.finite(field, v)?;
+        match v.iter().map(|c| c * c).sum::<f32>() > 1e-12 {
+            true => Ok(()),
+            false => Err(self.fail(field.to_owned(), "must not be the zero vector")),
+        }
+    }
+
+    fn run(&self) -> Result<(), SceneError> {
+        let s = self.scene;
+        let cam = &s.camera;
+        self.finite("camera.eye", &cam.eye)?;
+        self.finite("camera.target", &cam.target)?;
+        let to_target: Vec<f32> = (0..3).map(|i| cam.target[i] - cam.eye[i]).collect();
+        if to_target.iter().map(|c| c * c).sum::<f32>() < 1e-8 {
+            return Err(self.fail("camera.target".into(), "must differ from camera.eye"));
+        }
+        self.positive("camera.near", cam.near)?;
+        if !(1.0..=170.0).contains(&cam.fov_y_degrees) {
+            return Err(self.fail("camera.fov_y_degrees".into(), "must be within 1..=170"));
+        }
+        self.nonzero_direction("sun.direction", &s.sun.direction)?;
+        self.colour("sun.color", &s.sun.color)?;
+        self.finite("sun.intensity", &[s.sun.intensity])?;
+        self.colour("ambient.sky", &s.ambient.sky)?;
+        self.colour("ambient.ground", &s.ambient.ground)?;
+        self.finite("ambient.intensity", &[s.ambient.intensity])?;
+        self.positive("ground.half_size", s.ground.half_size)?;
+        self.colour("ground.color", &s.ground.color)?;
+        self.finite("ground.tile", &[s.ground.tile])?;
+        self.finite("world.gravity", &s.world.gravity)?;
+        self.positive("world.fixed_dt", s.world.fixed_dt)?;
+        if s.world.fixed_dt > 0.1 {
+            return Err(self.fail("world.fixed_dt".into(), "must be at most 0.1 s"));
+        }
+        for (i, b) in s.boxes.iter().enumerate() {
+            self.finite(&format!("boxes[{i}].centre"), &b.centre)?;
+            for (axis, h) in b.half_extents.iter().enumerate() {
+                self.positive(&format!("boxes[{i}].half_extents[{axis}]"), *h)?;
+            }
+            self.finite(&format!("boxes[{i}].yaw_degrees"), &[b.yaw_degrees])?;
+            self.colour(&format!("boxes[{i}].color"), &b.color)?;
+        }
+        for (i, sp) in s.spheres.iter().enumerate() {
+            self.finite(&format!("spheres[{i}].centre"), &sp.centre)?;
+            self.positive(&format!("spheres[{i}].radius"), sp.radius)?;
+            self.colour(&format!("spheres[{i}].color"), &sp.color)?;
+            if let Some(v) = &sp.velocity {
+                self.finite(&format!("spheres[{i}].velocity"), v)?;
+            }
+            if !(0.0..=1.0).contains(&sp.restitution) {
+                return Err(self.fail(format!("spheres[{i}].restitution"), "must be within 0..=1"));
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_builtin_scene_loads() {
+        for (name, _) in BUILTIN_SCENES {
+            let scene = load_scene(name).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(scene.name, *name);
+        }
+    }
+
+    #[test]
+    fn syntax_error_names_source_line_and_column() {
+        let err = parse_scene("bad.json", "{\n  \"name\": \"x\",\n  oops\n}").unwrap_err();
+        let text = err.to_string();
+        assert!(text.starts_with("bad.json:3:"), "{text}");
+    }
+
+    #[test]
+    fn invalid_value_names_the_field() {
+        let base = builtin_scene_text("basic").expect("basic exists");
+        let mut json: serde_json::Value = serde_json::from_str(base).expect("valid json");
+        json["spheres"][0]["radius"] = serde_json::json!(-1.0);
+        let err = parse_scene("edited.json", &json.to_string()).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "edited.json: `spheres[0].radius` must be greater than zero"
+        );
+    }
+
+    #[test]
+    fn unknown_field_is_rejected() {
+        let base = builtin_scene_text("basic").expect("basic exists");
+        let mut json: serde_json::Value = serde_json::from_str(base).expect("valid json");
+        json["camera"]["zoom"] = serde_json::json!(2.0);
+        let err = parse_scene("typo.json", &json.to_string()).unwrap_err();
+        assert!(err.to_string().contains("unknown field `zoom`"), "{err}");
+    }
+
+    #[test]
+    fn unknown_scene_lists_builtins() {
+        let err = load_scene("nowhere").unwrap_err();
+        assert!(err.to_string().contains("basic"), "{err}");
+    }
+
+    #[test]
+    fn missing_file_is_an_io_error_naming_it() {
+        let err = load_scene("/nonexistent/scene.json").unwrap_err();
+        assert!(
+            err.to_string()
+                .starts_with("/nonexistent/scene.json: cannot read"),
+            "{err}"
+        );
+    }
+}

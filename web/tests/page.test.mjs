@@ -1,0 +1,88 @@
+// The served page in headless Chromium: it runs, draws, matches the native renderer.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { mkdirSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { BASE_URL, NO_WEBGPU_FLAGS, openBrowser, waitForStats } from './browser.mjs';
+
+const OUT = process.env.WOBBLE_OUT ?? 'target/browser';
+const BIN = process.env.WOBBLE_BIN ?? 'target/release/wobble';
+const REFERENCE = process.env.WOBBLE_REFERENCE_DIR ?? 'tests/reference';
+// SwiftShader and lavapipe rasterise and round a little differently (measured: mean 0.022,
+// p99 0.11). Above these limits the difference is real: a wrong light raises the mean, a
+// missing or misplaced object raises the 99th percentile (a ball moved gives p99 0.97).
+const MAX_FLIP_MEAN = 0.05;
+const MAX_FLIP_P99 = 0.4;
+mkdirSync(OUT, { recursive: true });
+
+test('frames advance and the console stays clean', async () => {
+  const browser = await openBrowser();
+  try {
+    await browser.page.goto(`${BASE_URL}?scene=basic`);
+    const first = await waitForStats(browser.page, (s) => s.frame >= 3);
+    assert.equal(first.error, undefined, `page error: ${first.error}`);
+    const later = await waitForStats(browser.page, (s) => s.frame >= 20);
+    assert.ok(later.steps > first.steps, 'simulation steps advance');
+    assert.ok(later.simTime > first.simTime, 'simulated time advances');
+    assert.equal(later.backend, 'webgpu');
+    assert.equal(typeof later.adapter, 'string');
+    console.log(`first frame ${(later.firstFrameMs - later.loadMs).toFixed(0)} ms after load;` +
+      ` page load to first frame ${later.firstFrameMs.toFixed(0)} ms; adapter "${later.adapter}"`);
+    assert.deepEqual(browser.consoleErrors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('canvas follows the window size and devicePixelRatio', async () => {
+  const browser = await openBrowser({ width: 300, height: 200 });
+  try {
+    await browser.page.goto(`${BASE_URL}?scene=basic`);
+    await waitForStats(browser.page, (s) => s.frame >= 2 && s.width === 300 && s.height === 200);
+    await browser.page.setViewportSize({ width: 240, height: 160 });
+    const resized = await waitForStats(browser.page, (s) => s.width === 240 && s.height === 160);
+    assert.equal(resized.error, undefined);
+    assert.deepEqual(browser.consoleErrors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('canvas is lit and matches the native capture of the same step', async () => {
+  const browser = await openBrowser({ width: 320, height: 180 });
+  try {
+    await browser.page.goto(`${BASE_URL}?scene=basic&steps=60&hud=0`);
+    // Wait for the step limit, then a few more frames so the held frame is on screen.
+    const held = await waitForStats(browser.page, (s) => s.steps === 60);
+    await waitForStats(browser.page, new Function(`return (s) => s.frame >= ${held.frame + 3}`)());
+    const png = await browser.page.locator('#wobble').screenshot();
+    const actual = join(OUT, 'basic-60.browser.png');
+    writeFileSync(actual, png);
+    const reference = join(REFERENCE, 'basic-60.png');
+    const diff = join(OUT, 'basic-60.browser-diff.png');
+    const out = execFileSync(BIN, ['compare', '--reference', reference, '--actual', actual,
+      '--diff', diff, '--max-mean', String(MAX_FLIP_MEAN),
+      '--max-p99', String(MAX_FLIP_P99)], { encoding: 'utf8' });
+    console.log(`browser vs native: ${out.trim()}`);
+    const colours = Number(/actual_colours=(\d+)/.exec(out)?.[1] ?? 0);
+    assert.ok(colours > 100, `canvas looks blank: only ${colours} colours`);
+    assert.deepEqual(browser.consoleErrors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('a browser without WebGPU gets a message, not a blank canvas', async () => {
+  const browser = await openBrowser({ flags: NO_WEBGPU_FLAGS });
+  try {
+    await browser.page.goto(`${BASE_URL}?scene=basic`);
+    const stats = await waitForStats(browser.page, () => false);
+    assert.match(stats.error, /WebGPU/);
+    const message = browser.page.locator('#wobble-message');
+    assert.equal(await message.isVisible(), true);
+    assert.match(await message.textContent(), /WebGPU/);
+  } finally {
+    await browser.close();
+  }
+});
