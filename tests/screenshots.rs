@@ -76,3 +76,18 @@ fn basic_scene_after_one_second_in_flight() {
 fn basic_scene_at_start_widescreen() {
     check("basic-0-wide", "basic", 0, (400, 160), STRICT);
 }
+
+#[test]
+fn box_casts_a_sun_shadow_on_the_ground() {
+    check("shadow-box", "shadow-box", 0, (320, 180), STRICT);
+}
+
+#[test]
+fn two_point_lights_cast_overlapping_coloured_shadows() {
+    check("two-lights", "two-lights", 0, (320, 180), STRICT);
+}
+
+#[test]
+fn camera_inside_a_shadow_volume_sees_correct_shadows() {
+    check("inside-shadow", "inside-shadow", 0, (320, 180), STRICT);
+}

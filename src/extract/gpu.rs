@@ -2,7 +2,7 @@
 
 use bytemuck::{Pod, Zeroable};
 
-/// Per-frame uniforms. Mirrored by `Globals` in `shaders/lit.wgsl`.
+/// Per-frame uniforms. Mirrored by `Globals` in `shaders/common.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct GpuGlobals {
@@ -10,17 +10,31 @@ pub struct GpuGlobals {
     pub clip_from_world: [[f32; 4]; 4],
     /// Eye position; w unused (1).
     pub eye: [f32; 4],
-    /// Unit vector towards the sun; w unused.
-    pub to_sun: [f32; 4],
-    /// Linear sun radiance; w unused.
-    pub sun_radiance: [f32; 4],
     /// Linear sky ambient; w unused.
     pub sky: [f32; 4],
     /// Linear ground ambient; w unused.
     pub ground: [f32; 4],
 }
 
-/// Per-instance vertex data. Mirrored by `InstanceIn` in `shaders/lit.wgsl`.
+/// Bytes between lights in the light uniform buffer: the dynamic-offset alignment WebGPU
+/// guarantees (`minUniformBufferOffsetAlignment` is at most 256).
+pub const LIGHT_UNIFORM_STRIDE: u64 = 256;
+
+/// One light, at a dynamic offset. Mirrored by `Light` in `shaders/common.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct GpuLight {
+    /// xyz: direction towards the light (w = 0) or its position (w = 1).
+    pub position: [f32; 4],
+    /// Linear radiance; w unused.
+    pub radiance: [f32; 4],
+    /// x: range of a point light; yzw unused.
+    pub params: [f32; 4],
+    /// Pads the struct to `LIGHT_UNIFORM_STRIDE` so lights can be written as one array.
+    pub _pad: [[f32; 4]; 13],
+}
+
+/// Per-instance vertex data. Mirrored by `InstanceIn` in `shaders/common.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct GpuInstance {
@@ -40,8 +54,10 @@ mod tests {
 
     #[test]
     fn layouts_match_the_wgsl_structs() {
-        // WGSL: mat4x4 (64) + 5 x vec4 (80); uniform structs round to 16.
-        assert_eq!(std::mem::size_of::<GpuGlobals>(), 144);
+        // WGSL: mat4x4 (64) + 3 x vec4 (48); uniform structs round to 16.
+        assert_eq!(std::mem::size_of::<GpuGlobals>(), 112);
+        // Light: 3 x vec4 used, padded to one dynamic-offset stride.
+        assert_eq!(std::mem::size_of::<GpuLight>() as u64, LIGHT_UNIFORM_STRIDE);
         // Vertex attributes: 4 + 3 + 1 + 1 vec4s.
         assert_eq!(std::mem::size_of::<GpuInstance>(), 9 * 16);
         assert_eq!(std::mem::align_of::<GpuGlobals>(), 4);

@@ -3,7 +3,7 @@
 
 mod gpu;
 
-pub use gpu::{GpuGlobals, GpuInstance};
+pub use gpu::{GpuGlobals, GpuInstance, GpuLight, LIGHT_UNIFORM_STRIDE};
 
 use crate::game::Game;
 use glam::{Mat4, Quat, Vec3, Vec4};
@@ -37,6 +37,8 @@ pub struct ExtractedInstance {
     pub checker_tile: f32,
     /// Specular strength.
     pub specular: f32,
+    /// Whether it casts shadow volumes.
+    pub casts_shadow: bool,
 }
 
 /// The camera as the renderer needs it.
@@ -48,14 +50,36 @@ pub struct ExtractedCamera {
     pub eye: Vec3,
 }
 
-/// Lights of a frame.
+/// Where a light is.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ExtractedLights {
-    /// Unit vector towards the sun.
-    pub to_sun: Vec3,
-    /// Linear sun colour times intensity.
-    pub sun_radiance: Vec3,
-    /// Linear sky ambient (also the clear colour before tone mapping).
+pub enum LightKind {
+    /// A sun: parallel rays; the vector points towards the light.
+    Directional {
+        /// Unit vector towards the light.
+        to_light: Vec3,
+    },
+    /// A point light with a cut-off range.
+    Point {
+        /// Position.
+        position: Vec3,
+        /// Reach, metres.
+        range: f32,
+    },
+}
+
+/// One shadow-casting light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExtractedLight {
+    /// Where it is.
+    pub kind: LightKind,
+    /// Linear colour times intensity.
+    pub radiance: Vec3,
+}
+
+/// Hemisphere ambient light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExtractedAmbient {
+    /// Linear sky ambient (also the background).
     pub sky: Vec3,
     /// Linear ground ambient.
     pub ground: Vec3,
@@ -66,8 +90,10 @@ pub struct ExtractedLights {
 pub struct ExtractedFrame {
     /// The view.
     pub camera: ExtractedCamera,
-    /// The lights.
-    pub lights: ExtractedLights,
+    /// Ambient light.
+    pub ambient: ExtractedAmbient,
+    /// Shadow-casting lights, the sun first.
+    pub lights: Vec<ExtractedLight>,
     /// Objects to draw.
     pub instances: Vec<ExtractedInstance>,
 }
@@ -79,12 +105,11 @@ impl Default for ExtractedFrame {
                 clip_from_world: Mat4::IDENTITY,
                 eye: Vec3::ZERO,
             },
-            lights: ExtractedLights {
-                to_sun: Vec3::Y,
-                sun_radiance: Vec3::ONE,
+            ambient: ExtractedAmbient {
                 sky: Vec3::ZERO,
                 ground: Vec3::ZERO,
             },
+            lights: Vec::new(),
             instances: Vec::new(),
         }
     }
@@ -110,14 +135,27 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
         clip_from_world: cam.clip_from_view(aspect) * cam.view_from_world(),
         eye: cam.eye(),
     };
-    let sun = &scene.sun;
     let amb = &scene.ambient;
-    out.lights = ExtractedLights {
-        to_sun: -Vec3::from_array(sun.direction).normalize_or(Vec3::NEG_Y),
-        sun_radiance: srgb_to_linear(sun.color) * sun.intensity,
+    out.ambient = ExtractedAmbient {
         sky: srgb_to_linear(amb.sky) * amb.intensity,
         ground: srgb_to_linear(amb.ground) * amb.intensity,
     };
+    out.lights.clear();
+    let sun = &scene.sun;
+    out.lights.push(ExtractedLight {
+        kind: LightKind::Directional {
+            to_light: -Vec3::from_array(sun.direction).normalize_or(Vec3::NEG_Y),
+        },
+        radiance: srgb_to_linear(sun.color) * sun.intensity,
+    });
+    out.lights
+        .extend(scene.point_lights.iter().map(|l| ExtractedLight {
+            kind: LightKind::Point {
+                position: Vec3::from_array(l.position),
+                range: l.range,
+            },
+            radiance: srgb_to_linear(l.color) * l.intensity,
+        }));
     out.instances.clear();
     let g = &scene.ground;
     out.instances.push(ExtractedInstance {
@@ -126,6 +164,7 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
         albedo: srgb_to_linear(g.color),
         checker_tile: g.tile,
         specular: 0.05,
+        casts_shadow: false,
     });
     for b in &scene.boxes {
         out.instances.push(ExtractedInstance {
@@ -138,18 +177,19 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
             albedo: srgb_to_linear(b.color),
             checker_tile: 0.0,
             specular: 0.2,
+            casts_shadow: b.casts_shadow,
         });
     }
     let balls = &game.balls;
     let static_spheres = scene.spheres.iter().filter(|s| s.velocity.is_none());
-    let static_iter = static_spheres.map(|s| (Vec3::from_array(s.centre), s.radius, s.color));
+    let static_iter = static_spheres.map(|s| (Vec3::from_array(s.centre), s.radius, s));
     let ball_iter = balls
         .pos
         .iter()
         .zip(&balls.radius)
         .zip(&balls.scene_index)
-        .map(|((p, r), i)| (*p, *r, scene.spheres[*i].color));
-    for (centre, radius, color) in static_iter.chain(ball_iter) {
+        .map(|((p, r), i)| (*p, *r, &scene.spheres[*i]));
+    for (centre, radius, desc) in static_iter.chain(ball_iter) {
         out.instances.push(ExtractedInstance {
             mesh: MeshKind::Sphere,
             world_from_local: Mat4::from_scale_rotation_translation(
@@ -157,9 +197,10 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
                 Quat::IDENTITY,
                 centre,
             ),
-            albedo: srgb_to_linear(color),
+            albedo: srgb_to_linear(desc.color),
             checker_tile: 0.0,
             specular: 0.5,
+            casts_shadow: desc.casts_shadow,
         });
     }
 }
@@ -184,14 +225,27 @@ impl ExtractedInstance {
 impl ExtractedFrame {
     /// The GPU layout of the per-frame uniforms.
     pub fn globals_to_gpu(&self) -> GpuGlobals {
-        let l = &self.lights;
         GpuGlobals {
             clip_from_world: self.camera.clip_from_world.to_cols_array_2d(),
             eye: self.camera.eye.extend(1.0).to_array(),
-            to_sun: l.to_sun.extend(0.0).to_array(),
-            sun_radiance: l.sun_radiance.extend(0.0).to_array(),
-            sky: l.sky.extend(0.0).to_array(),
-            ground: l.ground.extend(0.0).to_array(),
+            sky: self.ambient.sky.extend(0.0).to_array(),
+            ground: self.ambient.ground.extend(0.0).to_array(),
+        }
+    }
+}
+
+impl ExtractedLight {
+    /// The GPU layout of this light.
+    pub fn to_gpu(&self) -> GpuLight {
+        let (position, range) = match self.kind {
+            LightKind::Directional { to_light } => (to_light.extend(0.0), 0.0),
+            LightKind::Point { position, range } => (position.extend(1.0), range),
+        };
+        GpuLight {
+            position: position.to_array(),
+            radiance: self.radiance.extend(0.0).to_array(),
+            params: [range, 0.0, 0.0, 0.0],
+            _pad: [[0.0; 4]; 13],
         }
     }
 }

@@ -21,6 +21,8 @@ pub struct OrbitCamera {
     pub near: f32,
 }
 
+/// Depth slack at infinity: a few steps of a 24-bit depth buffer.
+const INFINITY_EPSILON: f32 = 4.0 / 16_777_216.0;
 const MIN_PITCH: f32 = 0.05;
 const MAX_PITCH: f32 = 1.5;
 const MIN_DISTANCE: f32 = 1.0;
@@ -62,14 +64,18 @@ impl OrbitCamera {
         glam::camera::rh::view::look_at_mat4(self.eye(), self.target, Vec3::Y)
     }
 
-    /// Projection with an infinite far plane, depth 0..1.
+    /// Projection with an infinite far plane, depth 0..1 (WebGPU clip space, NDC y up:
+    /// glam's `directx` convention). Depth is scaled by 1 - `INFINITY_EPSILON` so points at
+    /// infinity (extruded shadow volumes, w = 0) land just inside the far plane rather than on
+    /// it, where clipping would cut holes in the volumes (Lengyel's tweaked infinite projection).
     pub fn clip_from_view(&self, aspect: f32) -> Mat4 {
-        // WebGPU clip space: depth 0..1, NDC y up (glam's `directx` convention).
-        glam::camera::rh::proj::directx::perspective_infinite(
+        let mut m = glam::camera::rh::proj::directx::perspective_infinite(
             self.fov_y,
             aspect.max(1e-3),
             self.near,
-        )
+        );
+        m.z_axis.z *= 1.0 - INFINITY_EPSILON;
+        m
     }
 }
 

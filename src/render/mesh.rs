@@ -2,7 +2,6 @@
 
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
-use std::f32::consts::{PI, TAU};
 
 /// A vertex of a static mesh. Mirrored by `VertexIn` in `shaders/lit.wgsl`.
 #[repr(C)]
@@ -55,29 +54,76 @@ impl MeshData {
         mesh
     }
 
-    /// A UV sphere of radius 1.
-    pub fn sphere(segments: u32, rings: u32) -> Self {
+    /// A geodesic sphere of radius 1: an icosahedron subdivided `levels` times. No seams and
+    /// no degenerate pole triangles, so it welds into a closed mesh for shadow volumes.
+    pub fn icosphere(levels: u32) -> Self {
+        let t = (1.0 + 5.0f32.sqrt()) / 2.0;
+        let mut points: Vec<Vec3> = [
+            (-1.0, t, 0.0),
+            (1.0, t, 0.0),
+            (-1.0, -t, 0.0),
+            (1.0, -t, 0.0),
+            (0.0, -1.0, t),
+            (0.0, 1.0, t),
+            (0.0, -1.0, -t),
+            (0.0, 1.0, -t),
+            (t, 0.0, -1.0),
+            (t, 0.0, 1.0),
+            (-t, 0.0, -1.0),
+            (-t, 0.0, 1.0),
+        ]
+        .iter()
+        .map(|&(x, y, z)| Vec3::new(x, y, z).normalize())
+        .collect();
+        let mut faces: Vec<[u32; 3]> = vec![
+            [0, 11, 5],
+            [0, 5, 1],
+            [0, 1, 7],
+            [0, 7, 10],
+            [0, 10, 11],
+            [1, 5, 9],
+            [5, 11, 4],
+            [11, 10, 2],
+            [10, 7, 6],
+            [7, 1, 8],
+            [3, 9, 4],
+            [3, 4, 2],
+            [3, 2, 6],
+            [3, 6, 8],
+            [3, 8, 9],
+            [4, 9, 5],
+            [2, 4, 11],
+            [6, 2, 10],
+            [8, 6, 7],
+            [9, 8, 1],
+        ];
+        for _ in 0..levels {
+            // Each edge's midpoint is made once, keyed by its sorted end indices.
+            let mut midpoints: Vec<((u32, u32), u32)> = Vec::new();
+            let mut midpoint = |a: u32, b: u32, points: &mut Vec<Vec3>| {
+                let key = (a.min(b), a.max(b));
+                if let Some(&(_, m)) = midpoints.iter().find(|(k, _)| *k == key) {
+                    return m;
+                }
+                points.push(((points[a as usize] + points[b as usize]) * 0.5).normalize());
+                let m = points.len() as u32 - 1;
+                midpoints.push((key, m));
+                m
+            };
+            let mut next = Vec::with_capacity(faces.len() * 4);
+            for [a, b, c] in faces {
+                let ab = midpoint(a, b, &mut points);
+                let bc = midpoint(b, c, &mut points);
+                let ca = midpoint(c, a, &mut points);
+                next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+            }
+            faces = next;
+        }
         let mut mesh = Self::default();
-        for r in 0..=rings {
-            let theta = PI * r as f32 / rings as f32;
-            for s in 0..=segments {
-                let phi = TAU * s as f32 / segments as f32;
-                let p = Vec3::new(
-                    theta.sin() * phi.cos(),
-                    theta.cos(),
-                    -theta.sin() * phi.sin(),
-                );
-                mesh.push_vertex(p, p);
-            }
+        for p in points {
+            mesh.push_vertex(p, p);
         }
-        let row = segments + 1;
-        for r in 0..rings {
-            for s in 0..segments {
-                let a = r * row + s;
-                let b = a + row;
-                mesh.indices.extend([a, b, a + 1, a + 1, b, b + 1]);
-            }
-        }
+        mesh.indices = faces.into_iter().flatten().collect();
         mesh
     }
 
@@ -114,7 +160,7 @@ mod tests {
     #[test]
     fn builtin_meshes_wind_outward() {
         assert_outward(&MeshData::cube());
-        assert_outward(&MeshData::sphere(16, 8));
+        assert_outward(&MeshData::icosphere(2));
         assert_outward(&MeshData::plane());
     }
 

@@ -2,14 +2,20 @@
 //! into any `&wgpu::TextureView`, so the page and the headless tests run the same code.
 
 mod context;
+pub mod culling;
 mod error;
+mod gpu_mesh;
 mod mesh;
+mod passes;
+mod pipelines;
 mod renderer;
 mod shaders;
+pub mod shadow_volume;
 mod targets;
 
 pub use context::GpuContext;
 pub use error::RenderError;
 pub use mesh::{GpuVertex, MeshData};
-pub use renderer::{tone_map, Renderer};
-pub use targets::{DepthTarget, DEPTH_FORMAT};
+pub use passes::{FramePass, PassStats};
+pub use renderer::{tone_map, Renderer, MAX_LIGHTS};
+pub use targets::{DEPTH_FORMAT, HDR_FORMAT};

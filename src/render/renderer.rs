@@ -1,125 +1,153 @@
-//! The frame renderer: one lit forward pass over the built-in meshes.
+//! The frame renderer: depth + ambient, then per light its stencil shadow volumes and an
+//! additive lighting pass masked by the stencil, then tone mapping into the caller's view.
 
-use super::mesh::{GpuVertex, MeshData};
-use super::shaders;
-use super::targets::{DepthTarget, DEPTH_FORMAT};
-use crate::extract::{ExtractedFrame, GpuGlobals, GpuInstance, MeshKind};
+use super::culling::{light_reaches, Frustum};
+use super::gpu_mesh::{GpuMeshes, MESH_SLOTS};
+use super::passes::{FramePass, PassStats};
+use super::pipelines::Pipelines;
+use super::targets::FrameTargets;
+use crate::extract::{ExtractedFrame, GpuGlobals, GpuInstance, GpuLight, LIGHT_UNIFORM_STRIDE};
 use glam::Vec3;
 use std::ops::Range;
-use wgpu::util::DeviceExt;
 
-/// Exposure curve shared with `tone_map` in `shaders/lit.wgsl`.
+/// Exposure curve shared with `tone_map` in `shaders/tonemap.wgsl`.
 pub fn tone_map(c: Vec3) -> Vec3 {
     Vec3::ONE - Vec3::new((-c.x).exp(), (-c.y).exp(), (-c.z).exp())
 }
 
-const SPHERE_SEGMENTS: u32 = 48;
-const SPHERE_RINGS: u32 = 24;
+/// Most lights drawn in one frame (the sun plus seven point lights).
+pub const MAX_LIGHTS: usize = 8;
+
+/// Instances of one mesh in this frame: casters first, so a volume draw is one range.
+#[derive(Clone, Debug, Default)]
+struct SlotInstances {
+    all: Range<u32>,
+    casters: Range<u32>,
+}
 
 /// Owns pipelines and buffers; draws frames into a caller's colour view.
 pub struct Renderer {
-    color_format: wgpu::TextureFormat,
-    pipeline: wgpu::RenderPipeline,
+    output_format: wgpu::TextureFormat,
+    pipelines: Pipelines,
+    tonemap_layout: wgpu::BindGroupLayout,
     globals: wgpu::Buffer,
-    globals_bind_group: wgpu::BindGroup,
-    vertices: wgpu::Buffer,
-    indices: wgpu::Buffer,
-    mesh_ranges: [Range<u32>; 3],
+    lights: wgpu::Buffer,
+    scene_bind_group: wgpu::BindGroup,
+    meshes: GpuMeshes,
     instances: wgpu::Buffer,
     instance_capacity: usize,
-    // Reused every frame: instances sorted by mesh, and each mesh's slice of them.
+    // Reused every frame, so drawing allocates nothing once a scene runs.
     instance_scratch: Vec<GpuInstance>,
-    instance_ranges: [Range<u32>; 3],
-    depth: Option<DepthTarget>,
+    bounds_scratch: Vec<(Vec3, f32)>,
+    light_scratch: Vec<GpuLight>,
+    slots: [SlotInstances; MESH_SLOTS],
+    targets: Option<FrameTargets>,
+    stats: PassStats,
 }
 
-fn mesh_slot(kind: MeshKind) -> usize {
-    match kind {
-        MeshKind::Plane => 0,
-        MeshKind::Cube => 1,
-        MeshKind::Sphere => 2,
+fn uniform_entry(binding: u32, dynamic: bool, size: u64) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: dynamic,
+            min_binding_size: wgpu::BufferSize::new(size),
+        },
+        count: None,
     }
 }
 
 impl Renderer {
-    /// Builds pipelines for colour targets of `color_format` (an sRGB format gives correct output).
-    pub fn new(device: &wgpu::Device, color_format: wgpu::TextureFormat) -> Self {
+    /// Builds pipelines for output targets of `output_format` (an sRGB format gives correct output).
+    pub fn new(device: &wgpu::Device, output_format: wgpu::TextureFormat) -> Self {
+        let globals_size = std::mem::size_of::<GpuGlobals>() as u64;
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("globals"),
-            size: std::mem::size_of::<GpuGlobals>() as u64,
+            size: globals_size,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("globals"),
+        let lights = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("lights"),
+            size: LIGHT_UNIFORM_STRIDE * MAX_LIGHTS as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        // The shader reads only the first 48 bytes of a light; the rest is stride padding.
+        let light_binding_size = 48;
+        let scene_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("scene"),
+            entries: &[
+                uniform_entry(0, false, globals_size),
+                uniform_entry(1, true, light_binding_size),
+            ],
+        });
+        let scene_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("scene"),
+            layout: &scene_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: globals.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                        buffer: &lights,
+                        offset: 0,
+                        size: wgpu::BufferSize::new(light_binding_size),
+                    }),
+                },
+            ],
+        });
+        let tonemap_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("tonemap"),
             entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
                 },
                 count: None,
             }],
         });
-        let globals_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("globals"),
-            layout: &layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: globals.as_entire_binding(),
-            }],
-        });
-        let pipeline = lit_pipeline(device, &layout, color_format);
-
-        let mut all = MeshData::default();
-        let mut mesh_ranges = [0..0, 0..0, 0..0];
-        let meshes = [
-            (MeshKind::Plane, MeshData::plane()),
-            (MeshKind::Cube, MeshData::cube()),
-            (
-                MeshKind::Sphere,
-                MeshData::sphere(SPHERE_SEGMENTS, SPHERE_RINGS),
-            ),
-        ];
-        for (kind, mesh) in meshes {
-            let base = all.vertices.len() as u32;
-            let start = all.indices.len() as u32;
-            all.indices.extend(mesh.indices.iter().map(|i| i + base));
-            all.vertices.extend(mesh.vertices);
-            mesh_ranges[mesh_slot(kind)] = start..all.indices.len() as u32;
-        }
-        let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("mesh vertices"),
-            contents: bytemuck::cast_slice(&all.vertices),
-            usage: wgpu::BufferUsages::VERTEX,
-        });
-        let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("mesh indices"),
-            contents: bytemuck::cast_slice(&all.indices),
-            usage: wgpu::BufferUsages::INDEX,
-        });
+        let pipelines = Pipelines::new(device, &scene_layout, &tonemap_layout, output_format);
         let instance_capacity = 64;
         Self {
-            color_format,
-            pipeline,
+            output_format,
+            pipelines,
+            tonemap_layout,
             globals,
-            globals_bind_group,
-            vertices,
-            indices,
-            mesh_ranges,
+            lights,
+            scene_bind_group,
+            meshes: GpuMeshes::new(device),
             instances: instance_buffer(device, instance_capacity),
             instance_capacity,
             instance_scratch: Vec::with_capacity(instance_capacity),
-            instance_ranges: [0..0, 0..0, 0..0],
-            depth: None,
+            bounds_scratch: Vec::with_capacity(instance_capacity),
+            light_scratch: Vec::with_capacity(MAX_LIGHTS),
+            slots: Default::default(),
+            targets: None,
+            stats: PassStats::default(),
         }
     }
 
-    /// The colour format the pipelines were built for.
-    pub fn color_format(&self) -> wgpu::TextureFormat {
-        self.color_format
+    /// The output format the pipelines were built for.
+    pub fn output_format(&self) -> wgpu::TextureFormat {
+        self.output_format
+    }
+
+    /// What the last frame drew and skipped.
+    pub fn stats(&self) -> &PassStats {
+        &self.stats
+    }
+
+    /// Shadow-volume geometry sizes: (cap triangles, edge quads) per caster mesh.
+    pub fn volume_sizes(&self) -> [(usize, usize); MESH_SLOTS] {
+        self.meshes.volume_sizes
     }
 
     /// Draws `frame` into `target` (of `width` x `height` pixels). A zero-sized target draws
@@ -135,77 +163,173 @@ impl Renderer {
         if width == 0 || height == 0 {
             return;
         }
-        if self.depth.as_ref().map(|d| d.size) != Some((width, height)) {
-            self.depth = Some(DepthTarget::new(device, width, height));
+        if self.targets.as_ref().map(|t| t.size) != Some((width, height)) {
+            self.targets = Some(FrameTargets::new(
+                device,
+                &self.tonemap_layout,
+                (width, height),
+            ));
         }
         self.upload(device, queue, frame);
-        let Some(depth) = &self.depth else { return };
-
-        let sky = tone_map(frame.lights.sky);
+        // Taken out for the frame so the passes can borrow `self` mutably beside it.
+        let Some(targets) = self.targets.take() else {
+            return;
+        };
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("frame"),
         });
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("lit"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: target,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color {
-                            r: f64::from(sky.x),
-                            g: f64::from(sky.y),
-                            b: f64::from(sky.z),
-                            a: 1.0,
-                        }),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &depth.view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, &self.globals_bind_group, &[]);
-            pass.set_vertex_buffer(0, self.vertices.slice(..));
-            pass.set_vertex_buffer(1, self.instances.slice(..));
-            pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
-            for slot in 0..3 {
-                let instances = self.instance_ranges[slot].clone();
-                if !instances.is_empty() {
-                    pass.draw_indexed(self.mesh_ranges[slot].clone(), 0, instances);
+        self.stats = PassStats::default();
+        self.ambient_pass(&mut encoder, &targets, frame);
+        let frustum = Frustum::from_clip_from_world(frame.camera.clip_from_world);
+        for (index, light) in frame.lights.iter().take(MAX_LIGHTS).enumerate() {
+            if light.radiance.max_element() <= 0.0 || !frustum.sees_light(&light.kind) {
+                self.stats.lights_skipped += 1;
+                continue;
+            }
+            self.light_pass(&mut encoder, &targets, &frustum, index, &light.kind);
+        }
+        self.tonemap_pass(&mut encoder, &targets, target);
+        queue.submit([encoder.finish()]);
+        self.targets = Some(targets);
+    }
+
+    fn ambient_pass(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        targets: &FrameTargets,
+        frame: &ExtractedFrame,
+    ) {
+        let sky = frame.ambient.sky;
+        let clear = wgpu::Color {
+            r: f64::from(sky.x),
+            g: f64::from(sky.y),
+            b: f64::from(sky.z),
+            a: 1.0,
+        };
+        let mut pass = begin_scene_pass(encoder, targets, FramePass::Ambient, Some(clear), true);
+        pass.set_pipeline(&self.pipelines.ambient);
+        pass.set_bind_group(0, &self.scene_bind_group, &[0]);
+        self.meshes.bind_surfaces(&mut pass, &self.instances);
+        for (slot, instances) in self.slots.iter().enumerate() {
+            if !instances.all.is_empty() {
+                pass.draw_indexed(
+                    self.meshes.surface_ranges[slot].clone(),
+                    0,
+                    instances.all.clone(),
+                );
+                self.stats.surface_draws += 1;
+            }
+        }
+        self.stats.passes += 1;
+    }
+
+    fn light_pass(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        targets: &FrameTargets,
+        frustum: &Frustum,
+        index: usize,
+        light: &crate::extract::LightKind,
+    ) {
+        let offset = (index as u64 * LIGHT_UNIFORM_STRIDE) as u32;
+        let mut pass = begin_scene_pass(encoder, targets, FramePass::Light(index), None, false);
+        pass.set_bind_group(0, &self.scene_bind_group, &[offset]);
+        // 1. Shadow volumes into the stencil (cleared to zero by the pass).
+        pass.set_pipeline(&self.pipelines.volume);
+        self.meshes.bind_volumes(&mut pass, &self.instances);
+        for (slot, instances) in self.slots.iter().enumerate() {
+            let Some(indices) = self.meshes.volume_ranges[slot].clone() else {
+                continue;
+            };
+            for i in instances.casters.clone() {
+                let (centre, radius) = self.bounds_scratch[i as usize];
+                if light_reaches(light, centre, radius)
+                    && frustum.sees_volume(centre, radius, light)
+                {
+                    pass.draw_indexed(indices.clone(), 0, i..i + 1);
+                    self.stats.volume_draws += 1;
+                } else {
+                    self.stats.volumes_culled += 1;
                 }
             }
         }
-        queue.submit([encoder.finish()]);
+        // 2. The light, added where the stencil is still zero.
+        pass.set_pipeline(&self.pipelines.light);
+        pass.set_stencil_reference(0);
+        self.meshes.bind_surfaces(&mut pass, &self.instances);
+        for (slot, instances) in self.slots.iter().enumerate() {
+            if !instances.all.is_empty() {
+                pass.draw_indexed(
+                    self.meshes.surface_ranges[slot].clone(),
+                    0,
+                    instances.all.clone(),
+                );
+                self.stats.surface_draws += 1;
+            }
+        }
+        self.stats.passes += 1;
+        self.stats.lights_drawn += 1;
     }
 
-    /// Writes globals and instances (grouped by mesh) to the GPU, growing the buffer only when
-    /// a frame has more instances than ever before.
+    fn tonemap_pass(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        targets: &FrameTargets,
+        output: &wgpu::TextureView,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(FramePass::Tonemap.label()),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: output,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipelines.tonemap);
+        pass.set_bind_group(0, &targets.tonemap_bind_group, &[]);
+        pass.draw(0..3, 0..1);
+        self.stats.passes += 1;
+    }
+
+    /// Writes globals, lights and instances (grouped by mesh, casters first) to the GPU,
+    /// growing the instance buffer only when a frame has more instances than ever before.
     fn upload(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, frame: &ExtractedFrame) {
         queue.write_buffer(
             &self.globals,
             0,
             bytemuck::bytes_of(&frame.globals_to_gpu()),
         );
+        self.light_scratch.clear();
+        self.light_scratch
+            .extend(frame.lights.iter().take(MAX_LIGHTS).map(|l| l.to_gpu()));
+        queue.write_buffer(&self.lights, 0, bytemuck::cast_slice(&self.light_scratch));
         self.instance_scratch.clear();
-        for slot in 0..3 {
+        self.bounds_scratch.clear();
+        for (slot, instances) in self.slots.iter_mut().enumerate() {
             let start = self.instance_scratch.len() as u32;
-            let of_slot = frame.instances.iter().filter(|i| mesh_slot(i.mesh) == slot);
-            self.instance_scratch.extend(of_slot.map(|i| i.to_gpu()));
-            self.instance_ranges[slot] = start..self.instance_scratch.len() as u32;
+            for casters in [true, false] {
+                let chosen = frame
+                    .instances
+                    .iter()
+                    .filter(|i| GpuMeshes::slot(i.mesh) == slot && i.casts_shadow == casters);
+                for instance in chosen {
+                    self.instance_scratch.push(instance.to_gpu());
+                    self.bounds_scratch
+                        .push(GpuMeshes::bounding_sphere(instance));
+                }
+                if casters {
+                    instances.casters = start..self.instance_scratch.len() as u32;
+                }
+            }
+            instances.all = start..self.instance_scratch.len() as u32;
         }
         if self.instance_scratch.len() > self.instance_capacity {
             self.instance_capacity = self.instance_scratch.len().next_power_of_two();
@@ -219,74 +343,53 @@ impl Renderer {
     }
 }
 
+fn begin_scene_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    targets: &FrameTargets,
+    kind: FramePass,
+    clear_color: Option<wgpu::Color>,
+    clear_depth: bool,
+) -> wgpu::RenderPass<'e> {
+    let load_color = clear_color.map_or(wgpu::LoadOp::Load, wgpu::LoadOp::Clear);
+    let load_depth = if clear_depth {
+        wgpu::LoadOp::Clear(1.0)
+    } else {
+        wgpu::LoadOp::Load
+    };
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(kind.label()),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: &targets.hdr,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: load_color,
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: &targets.depth,
+            depth_ops: Some(wgpu::Operations {
+                load: load_depth,
+                store: wgpu::StoreOp::Store,
+            }),
+            // Every light starts from a zero count.
+            stencil_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(0),
+                store: wgpu::StoreOp::Discard,
+            }),
+        }),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
 fn instance_buffer(device: &wgpu::Device, capacity: usize) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("instances"),
         size: (capacity * std::mem::size_of::<GpuInstance>()) as u64,
         usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
-    })
-}
-
-fn lit_pipeline(
-    device: &wgpu::Device,
-    globals_layout: &wgpu::BindGroupLayout,
-    color_format: wgpu::TextureFormat,
-) -> wgpu::RenderPipeline {
-    let module = shaders::module(device, "lit.wgsl", shaders::LIT);
-    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some("lit"),
-        bind_group_layouts: &[Some(globals_layout)],
-        immediate_size: 0,
-    });
-    let vertex_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
-    let instance_attributes = wgpu::vertex_attr_array![
-        2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
-        6 => Float32x4, 7 => Float32x4, 8 => Float32x4, 9 => Float32x4, 10 => Float32x4
-    ];
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("lit"),
-        layout: Some(&layout),
-        vertex: wgpu::VertexState {
-            module: &module,
-            entry_point: Some("vs_main"),
-            compilation_options: Default::default(),
-            buffers: &[
-                Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<GpuVertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &vertex_attributes,
-                }),
-                Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<GpuInstance>() as u64,
-                    step_mode: wgpu::VertexStepMode::Instance,
-                    attributes: &instance_attributes,
-                }),
-            ],
-        },
-        primitive: wgpu::PrimitiveState {
-            cull_mode: Some(wgpu::Face::Back),
-            ..Default::default()
-        },
-        depth_stencil: Some(wgpu::DepthStencilState {
-            format: DEPTH_FORMAT,
-            depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::Less),
-            stencil: wgpu::StencilState::default(),
-            bias: wgpu::DepthBiasState::default(),
-        }),
-        multisample: wgpu::MultisampleState::default(),
-        fragment: Some(wgpu::FragmentState {
-            module: &module,
-            entry_point: Some("fs_main"),
-            compilation_options: Default::default(),
-            targets: &[Some(wgpu::ColorTargetState {
-                format: color_format,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
-        }),
-        multiview_mask: None,
-        cache: None,
     })
 }

@@ -1,21 +1,33 @@
-//! Render targets the renderer owns (the colour target is always the caller's).
+//! Render targets the renderer owns (the output target is always the caller's).
 
-/// Depth plus stencil: the stencil is for shadow volumes.
+/// Depth plus stencil: the stencil counts shadow volumes.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24PlusStencil8;
 
-/// A depth-stencil texture sized to the colour target.
-pub struct DepthTarget {
-    /// Its view, for render pass attachments.
-    pub view: wgpu::TextureView,
+/// Linear light accumulates here (lights add up past 1) before tone mapping.
+pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+
+/// The depth-stencil and HDR targets of one output size.
+pub struct FrameTargets {
+    /// Depth-stencil view.
+    pub depth: wgpu::TextureView,
+    /// HDR colour view.
+    pub hdr: wgpu::TextureView,
+    /// Binds `hdr` for the tone-mapping pass.
+    pub tonemap_bind_group: wgpu::BindGroup,
     /// Size in pixels.
     pub size: (u32, u32),
 }
 
-impl DepthTarget {
-    /// Creates one of `width` x `height` (both > 0).
-    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("depth-stencil"),
+fn target(
+    device: &wgpu::Device,
+    label: &str,
+    (width, height): (u32, u32),
+    format: wgpu::TextureFormat,
+    usage: wgpu::TextureUsages,
+) -> wgpu::TextureView {
+    device
+        .create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
             size: wgpu::Extent3d {
                 width,
                 height,
@@ -24,14 +36,47 @@ impl DepthTarget {
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
-            format: DEPTH_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            format,
+            usage,
             view_formats: &[],
+        })
+        .create_view(&wgpu::TextureViewDescriptor::default())
+}
+
+impl FrameTargets {
+    /// Creates targets of `size` (both sides > 0).
+    pub fn new(
+        device: &wgpu::Device,
+        tonemap_layout: &wgpu::BindGroupLayout,
+        size: (u32, u32),
+    ) -> Self {
+        let depth = target(
+            device,
+            "depth-stencil",
+            size,
+            DEPTH_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        );
+        let hdr = target(
+            device,
+            "hdr",
+            size,
+            HDR_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+        );
+        let tonemap_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("tonemap"),
+            layout: tonemap_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::TextureView(&hdr),
+            }],
         });
-        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
         Self {
-            view,
-            size: (width, height),
+            depth,
+            hdr,
+            tonemap_bind_group,
+            size,
         }
     }
 }

@@ -1,8 +1,21 @@
 //! Scenes compiled into the binary, so the page and the native tools share them.
 
 /// Built-in scenes: name and JSON text (from `assets/scenes/`).
-pub const BUILTIN_SCENES: &[(&str, &str)] =
-    &[("basic", include_str!("../../assets/scenes/basic.json"))];
+pub const BUILTIN_SCENES: &[(&str, &str)] = &[
+    ("basic", include_str!("../../assets/scenes/basic.json")),
+    (
+        "shadow-box",
+        include_str!("../../assets/scenes/shadow-box.json"),
+    ),
+    (
+        "two-lights",
+        include_str!("../../assets/scenes/two-lights.json"),
+    ),
+    (
+        "inside-shadow",
+        include_str!("../../assets/scenes/inside-shadow.json"),
+    ),
+];
 
 pub(super) fn builtin_scene_text(name: &str) -> Option<&'static str> {
     BUILTIN_SCENES

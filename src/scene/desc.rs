@@ -12,6 +12,9 @@ pub struct SceneDesc {
     pub camera: CameraDesc,
     /// The directional light.
     pub sun: SunDesc,
+    /// Point lights (each casts shadows).
+    #[serde(default)]
+    pub point_lights: Vec<PointLightDesc>,
     /// Hemisphere ambient light.
     pub ambient: AmbientDesc,
     /// The ground plane.
@@ -56,6 +59,20 @@ pub struct SunDesc {
     pub color: [f32; 3],
     /// Multiplier on the colour.
     pub intensity: f32,
+}
+
+/// A point light with a finite reach.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PointLightDesc {
+    /// Position, metres.
+    pub position: [f32; 3],
+    /// sRGB colour.
+    pub color: [f32; 3],
+    /// Radiance at 1 m (falls off with the inverse square).
+    pub intensity: f32,
+    /// Beyond this distance the light is cut off smoothly, metres.
+    pub range: f32,
 }
 
 /// Hemisphere ambient: sky colour from above, ground colour from below.
@@ -115,6 +132,13 @@ pub struct BoxDesc {
     pub yaw_degrees: f32,
     /// sRGB colour.
     pub color: [f32; 3],
+    /// Whether it casts a shadow.
+    #[serde(default = "default_true")]
+    pub casts_shadow: bool,
+}
+
+fn default_true() -> bool {
+    true
 }
 
 /// A sphere; with a velocity it is a dynamic ball that bounces on the ground.
@@ -133,6 +157,9 @@ pub struct SphereDesc {
     /// Bounce: 0 = dead, 1 = perfectly elastic.
     #[serde(default = "default_restitution")]
     pub restitution: f32,
+    /// Whether it casts a shadow.
+    #[serde(default = "default_true")]
+    pub casts_shadow: bool,
 }
 
 fn default_restitution() -> f32 {

@@ -101,6 +101,12 @@ impl Validator<'_> {
         self.nonzero_direction("sun.direction", &s.sun.direction)?;
         self.colour("sun.color", &s.sun.color)?;
         self.finite("sun.intensity", &[s.sun.intensity])?;
+        for (i, l) in s.point_lights.iter().enumerate() {
+            self.finite(&format!("point_lights[{i}].position"), &l.position)?;
+            self.colour(&format!("point_lights[{i}].color"), &l.color)?;
+            self.finite(&format!("point_lights[{i}].intensity"), &[l.intensity])?;
+            self.positive(&format!("point_lights[{i}].range"), l.range)?;
+        }
         self.colour("ambient.sky", &s.ambient.sky)?;
         self.colour("ambient.ground", &s.ambient.ground)?;
         self.finite("ambient.intensity", &[s.ambient.intensity])?;

@@ -7,7 +7,8 @@ mod load;
 
 pub use builtin::BUILTIN_SCENES;
 pub use desc::{
-    AmbientDesc, BoxDesc, CameraDesc, GroundDesc, SceneDesc, SphereDesc, SunDesc, WorldDesc,
+    AmbientDesc, BoxDesc, CameraDesc, GroundDesc, PointLightDesc, SceneDesc, SphereDesc, SunDesc,
+    WorldDesc,
 };
 pub use error::SceneError;
 pub use load::{load_scene, parse_scene};

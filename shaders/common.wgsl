@@ -1,0 +1,86 @@
+// Shared by every scene pipeline; src/render/shaders.rs prepends it to each of them.
+
+// Mirrors GpuGlobals in src/extract/gpu.rs.
+struct Globals {
+    clip_from_world: mat4x4<f32>,
+    eye: vec4<f32>,
+    sky: vec4<f32>,
+    ground: vec4<f32>,
+};
+
+// Mirrors GpuLight in src/extract/gpu.rs (padding omitted: it only sets the stride).
+struct Light {
+    // xyz: direction towards the light (w = 0) or its position (w = 1).
+    position: vec4<f32>,
+    radiance: vec4<f32>,
+    // x: range of a point light.
+    params: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> globals: Globals;
+@group(0) @binding(1) var<uniform> light: Light;
+
+// Mirrors GpuVertex in src/render/mesh.rs.
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+};
+
+// Mirrors GpuInstance in src/extract/gpu.rs.
+struct InstanceIn {
+    @location(2) world_from_local_0: vec4<f32>,
+    @location(3) world_from_local_1: vec4<f32>,
+    @location(4) world_from_local_2: vec4<f32>,
+    @location(5) world_from_local_3: vec4<f32>,
+    @location(6) normal_from_local_0: vec4<f32>,
+    @location(7) normal_from_local_1: vec4<f32>,
+    @location(8) normal_from_local_2: vec4<f32>,
+    @location(9) albedo: vec4<f32>,
+    @location(10) material: vec4<f32>,
+};
+
+struct SurfaceOut {
+    // Invariant: the depth pass, the shadow volumes and every light pass must produce
+    // bit-identical depth for the same vertex, or depth-equal tests and caps flicker.
+    @builtin(position) @invariant clip: vec4<f32>,
+    @location(0) world_pos: vec3<f32>,
+    @location(1) world_normal: vec3<f32>,
+    @location(2) albedo: vec3<f32>,
+    @location(3) material: vec4<f32>,
+};
+
+const CHECKER_DARKEN: f32 = 0.82;
+const SHININESS: f32 = 48.0;
+
+fn world_from_local(inst: InstanceIn) -> mat4x4<f32> {
+    return mat4x4<f32>(inst.world_from_local_0, inst.world_from_local_1,
+                       inst.world_from_local_2, inst.world_from_local_3);
+}
+
+fn normal_from_local(inst: InstanceIn) -> mat3x3<f32> {
+    return mat3x3<f32>(inst.normal_from_local_0.xyz, inst.normal_from_local_1.xyz,
+                       inst.normal_from_local_2.xyz);
+}
+
+fn surface_vertex(v: VertexIn, inst: InstanceIn) -> SurfaceOut {
+    let world = world_from_local(inst) * vec4<f32>(v.position, 1.0);
+    var out: SurfaceOut;
+    out.clip = globals.clip_from_world * world;
+    out.world_pos = world.xyz;
+    out.world_normal = normal_from_local(inst) * v.normal;
+    out.albedo = inst.albedo.rgb;
+    out.material = inst.material;
+    return out;
+}
+
+// Albedo with the world-space checker of the ground (material.x = tile size, 0 = plain).
+fn surface_albedo(s: SurfaceOut) -> vec3<f32> {
+    let tile = s.material.x;
+    if (tile > 0.0) {
+        let cell = floor(s.world_pos.xz / tile);
+        if (((i32(cell.x) + i32(cell.y)) & 1) == 1) {
+            return s.albedo * CHECKER_DARKEN;
+        }
+    }
+    return s.albedo;
+}

@@ -1,0 +1,45 @@
+//! The passes of a frame, in order, and what each frame drew or skipped.
+
+/// One render pass of a frame. The order of a frame is: `Ambient`, then `Light(i)` for each
+/// light that can light something visible, then `Tonemap`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FramePass {
+    /// Depth and ambient light for every surface.
+    Ambient,
+    /// Shadow volumes of light i into the stencil, then light i added where unshadowed.
+    Light(usize),
+    /// HDR to the output target.
+    Tonemap,
+}
+
+const LIGHT_LABELS: [&str; 8] = [
+    "light 0", "light 1", "light 2", "light 3", "light 4", "light 5", "light 6", "light 7",
+];
+
+impl FramePass {
+    /// Debug label (shows in GPU debuggers and error messages).
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Ambient => "ambient",
+            Self::Light(i) => LIGHT_LABELS.get(i).copied().unwrap_or("light"),
+            Self::Tonemap => "tonemap",
+        }
+    }
+}
+
+/// Counts of the last frame, so tests and benchmarks can see skipped work.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PassStats {
+    /// Render passes run.
+    pub passes: u32,
+    /// Lights drawn.
+    pub lights_drawn: u32,
+    /// Lights skipped: dark, or out of view.
+    pub lights_skipped: u32,
+    /// Shadow volumes drawn (one per caster per light).
+    pub volume_draws: u32,
+    /// Shadow volumes culled: out of the light's range, or unable to reach the view.
+    pub volumes_culled: u32,
+    /// Surface draw calls.
+    pub surface_draws: u32,
+}

@@ -1,0 +1,248 @@
+//! Pipeline state for each pass. The depth-stencil format and the vertex layouts are shared,
+//! so every scene pipeline can draw in the same render pass as the others.
+
+use super::mesh::GpuVertex;
+use super::shaders;
+use super::targets::{DEPTH_FORMAT, HDR_FORMAT};
+use crate::extract::GpuInstance;
+
+/// Every pipeline a frame uses.
+pub struct Pipelines {
+    /// Depth + ambient.
+    pub ambient: wgpu::RenderPipeline,
+    /// Stencil shadow volumes (no colour).
+    pub volume: wgpu::RenderPipeline,
+    /// One light, additive, stencil-masked.
+    pub light: wgpu::RenderPipeline,
+    /// HDR to output.
+    pub tonemap: wgpu::RenderPipeline,
+}
+
+const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 2] =
+    wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 9] = wgpu::vertex_attr_array![
+    2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
+    6 => Float32x4, 7 => Float32x4, 8 => Float32x4, 9 => Float32x4, 10 => Float32x4
+];
+
+fn vertex_buffers() -> [Option<wgpu::VertexBufferLayout<'static>>; 2] {
+    [
+        Some(wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<GpuVertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &VERTEX_ATTRIBUTES,
+        }),
+        Some(wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<GpuInstance>() as u64,
+            step_mode: wgpu::VertexStepMode::Instance,
+            attributes: &INSTANCE_ATTRIBUTES,
+        }),
+    ]
+}
+
+/// Stencil faces for z-fail: count volume faces behind the visible surface.
+fn z_fail_face(depth_fail_op: wgpu::StencilOperation) -> wgpu::StencilFaceState {
+    wgpu::StencilFaceState {
+        compare: wgpu::CompareFunction::Always,
+        fail_op: wgpu::StencilOperation::Keep,
+        depth_fail_op,
+        pass_op: wgpu::StencilOperation::Keep,
+    }
+}
+
+/// Only where the count is zero (reference 0) is the surface lit.
+const UNSHADOWED: wgpu::StencilFaceState = wgpu::StencilFaceState {
+    compare: wgpu::CompareFunction::Equal,
+    fail_op: wgpu::StencilOperation::Keep,
+    depth_fail_op: wgpu::StencilOperation::Keep,
+    pass_op: wgpu::StencilOperation::Keep,
+};
+
+struct SceneDesc<'a> {
+    label: &'a str,
+    module: &'a wgpu::ShaderModule,
+    layout: &'a wgpu::PipelineLayout,
+    depth_write: bool,
+    depth_compare: wgpu::CompareFunction,
+    stencil: wgpu::StencilState,
+    cull_mode: Option<wgpu::Face>,
+    unclipped_depth: bool,
+    color: Option<wgpu::ColorTargetState>,
+}
+
+fn scene_pipeline(device: &wgpu::Device, d: SceneDesc<'_>) -> wgpu::RenderPipeline {
+    let buffers = vertex_buffers();
+    let targets = [d.color];
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(d.label),
+        layout: Some(d.layout),
+        vertex: wgpu::VertexState {
+            module: d.module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &buffers,
+        },
+        primitive: wgpu::PrimitiveState {
+            cull_mode: d.cull_mode,
+            unclipped_depth: d.unclipped_depth,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(d.depth_write),
+            depth_compare: Some(d.depth_compare),
+            stencil: d.stencil,
+            bias: wgpu::DepthBiasState::default(),
+        }),
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: d.module,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: &targets,
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+impl Pipelines {
+    /// Builds them all. `unclipped_depth` is used when the device has DEPTH_CLIP_CONTROL.
+    pub fn new(
+        device: &wgpu::Device,
+        scene_layout: &wgpu::BindGroupLayout,
+        tonemap_layout: &wgpu::BindGroupLayout,
+        output_format: wgpu::TextureFormat,
+    ) -> Self {
+        let unclipped_depth = device
+            .features()
+            .contains(wgpu::Features::DEPTH_CLIP_CONTROL);
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("scene"),
+            bind_group_layouts: &[Some(scene_layout)],
+            immediate_size: 0,
+        });
+        let hdr_target = |blend| {
+            Some(wgpu::ColorTargetState {
+                format: HDR_FORMAT,
+                blend,
+                write_mask: wgpu::ColorWrites::ALL,
+            })
+        };
+        let ambient_module = shaders::scene_module(device, "ambient.wgsl", shaders::AMBIENT);
+        let ambient = scene_pipeline(
+            device,
+            SceneDesc {
+                label: "ambient",
+                module: &ambient_module,
+                layout: &layout,
+                depth_write: true,
+                depth_compare: wgpu::CompareFunction::Less,
+                stencil: wgpu::StencilState::default(),
+                cull_mode: Some(wgpu::Face::Back),
+                unclipped_depth: false,
+                color: hdr_target(None),
+            },
+        );
+        let volume_module =
+            shaders::scene_module(device, "shadow_volume.wgsl", shaders::SHADOW_VOLUME);
+        let volume = scene_pipeline(
+            device,
+            SceneDesc {
+                label: "shadow volumes",
+                module: &volume_module,
+                layout: &layout,
+                depth_write: false,
+                // Less, not LessEqual: a front cap lying on its own surface must count as
+                // behind it, or every caster would shadow its own lit side.
+                depth_compare: wgpu::CompareFunction::Less,
+                stencil: wgpu::StencilState {
+                    front: z_fail_face(wgpu::StencilOperation::DecrementWrap),
+                    back: z_fail_face(wgpu::StencilOperation::IncrementWrap),
+                    read_mask: 0xff,
+                    write_mask: 0xff,
+                },
+                cull_mode: None,
+                unclipped_depth,
+                color: Some(wgpu::ColorTargetState {
+                    format: HDR_FORMAT,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::empty(),
+                }),
+            },
+        );
+        let light_module = shaders::scene_module(device, "light.wgsl", shaders::LIGHT);
+        let additive = wgpu::BlendState {
+            color: wgpu::BlendComponent {
+                src_factor: wgpu::BlendFactor::One,
+                dst_factor: wgpu::BlendFactor::One,
+                operation: wgpu::BlendOperation::Add,
+            },
+            alpha: wgpu::BlendComponent::REPLACE,
+        };
+        let light = scene_pipeline(
+            device,
+            SceneDesc {
+                label: "light",
+                module: &light_module,
+                layout: &layout,
+                depth_write: false,
+                depth_compare: wgpu::CompareFunction::Equal,
+                stencil: wgpu::StencilState {
+                    front: UNSHADOWED,
+                    back: UNSHADOWED,
+                    read_mask: 0xff,
+                    write_mask: 0,
+                },
+                cull_mode: Some(wgpu::Face::Back),
+                unclipped_depth: false,
+                color: hdr_target(Some(additive)),
+            },
+        );
+        let tonemap = tonemap_pipeline(device, tonemap_layout, output_format);
+        Self {
+            ambient,
+            volume,
+            light,
+            tonemap,
+        }
+    }
+}
+
+fn tonemap_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    output_format: wgpu::TextureFormat,
+) -> wgpu::RenderPipeline {
+    let module = shaders::module(device, "tonemap.wgsl", shaders::TONEMAP);
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("tonemap"),
+        bind_group_layouts: &[Some(layout)],
+        immediate_size: 0,
+    });
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("tonemap"),
+        layout: Some(&pipeline_layout),
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: output_format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
