@@ -13,12 +13,15 @@
 //! [`extract`] (a CPU snapshot of one frame) -> [`render`] (the only module that uses wgpu)
 //! -> [`platform`] (browser canvas or native headless capture). [`app`] runs the
 //! fixed-timestep loop that ties them together and is shared by every platform.
+//! [`physics`] is the mass-spring core (pure Rust) and [`lab`] measures its integrators.
 
 #![warn(missing_docs)]
 
 pub mod app;
 pub mod extract;
 pub mod game;
+pub mod lab;
+pub mod physics;
 pub mod platform;
 pub mod render;
 pub mod scene;

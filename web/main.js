@@ -1,6 +1,6 @@
 // Embedding API: `mount(canvas, { scene, steps })` starts Wobble in any canvas and returns a
 // small read-only handle. The canvas follows its CSS size times devicePixelRatio.
-import init, { startWobble } from '../pkg/wobble.js';
+import init, { physicsHash, startWobble } from '../pkg/wobble.js';
 
 const NO_WEBGPU = 'Wobble needs WebGPU, and this browser does not offer it.\n' +
   'Try a current Chrome, Edge or Firefox, or enable WebGPU in the browser settings.';
@@ -45,6 +45,8 @@ export async function mount(canvas, { scene = 'basic', steps } = {}) {
   return Object.freeze({
     /** Frame number, simulated time, adapter and backend names, timings. */
     stats: () => ({ ...app.stats(), loadMs, firstFrameMs }),
+    /** Hash of the physics state after `steps` steps of the determinism scenario. */
+    physicsHash: (steps) => physicsHash(steps),
     /** Stops the animation loop. */
     stop: () => { running = false; },
   });

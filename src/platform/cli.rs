@@ -8,7 +8,11 @@ const USAGE: &str = "usage:
   wobble screenshot --scene NAME|FILE.json --frames N --size WxH --out FILE.png
       render the scene after N fixed steps, exactly as the page shows it
   wobble compare --reference A.png --actual B.png [--diff D.png] [--max-mean X] [--max-p99 Y]
-      FLIP-compare two images; prints mean and 99th percentile, fails above X or Y";
+      FLIP-compare two images; prints mean and 99th percentile, fails above X or Y
+  wobble lab [--quick] --out DIR
+      the integrator accuracy lab: CSV, SVG plots and report.md into DIR
+  wobble hash [--steps N]
+      the physics determinism hash (the page's wobble.physicsHash(N) must print the same)";
 
 /// Runs the command line; returns the exit code.
 pub fn main() -> i32 {
@@ -16,6 +20,8 @@ pub fn main() -> i32 {
     let result = match args.first().map(String::as_str) {
         Some("screenshot") => screenshot(&Flags::parse(&args[1..])),
         Some("compare") => compare(&Flags::parse(&args[1..])),
+        Some("lab") => lab(&Flags::parse(&args[1..])),
+        Some("hash") => hash(&Flags::parse(&args[1..])),
         Some("help" | "--help" | "-h") => {
             println!("{USAGE}");
             Ok(())
@@ -108,6 +114,27 @@ fn screenshot(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
     );
     Ok(())
 }
+
+fn lab(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
+    let flags = flags.as_ref().map_err(Clone::clone)?;
+    let options = crate::lab::LabOptions {
+        quick: flags.pairs.iter().any(|(name, _)| *name == "quick"),
+        out_dir: flags.require("out")?.into(),
+    };
+    let report = crate::lab::run(&options).map_err(|e| e.to_string())?;
+    println!("{report}");
+    Ok(())
+}
+
+fn hash(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
+    let flags = flags.as_ref().map_err(Clone::clone)?;
+    let steps: u32 = flags.number("steps")?.unwrap_or(DEFAULT_HASH_STEPS);
+    println!("{:016x}", crate::physics::reference_hash_run(steps));
+    Ok(())
+}
+
+/// Steps of the determinism run when `--steps` is not given.
+pub const DEFAULT_HASH_STEPS: u32 = 300;
 
 fn read_png(path: &str) -> Result<image::RgbaImage, String> {
     image::open(Path::new(path))

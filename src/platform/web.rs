@@ -27,6 +27,13 @@ pub struct Wobble {
     scene_name: String,
 }
 
+/// The physics determinism hash of `steps` steps, as hex: equal to `wobble hash --steps N`
+/// natively when the step is bit-identical across native and wasm32.
+#[wasm_bindgen(js_name = physicsHash)]
+pub fn physics_hash(steps: u32) -> String {
+    format!("{:016x}", crate::physics::reference_hash_run(steps))
+}
+
 /// Starts `scene` (a built-in name) in `canvas`. `step_limit` (from the page's `?steps=N`)
 /// stops the simulation after that many fixed steps, so tests see a known frame.
 #[wasm_bindgen(js_name = startWobble)]

@@ -86,3 +86,19 @@ test('a browser without WebGPU gets a message, not a blank canvas', async () => 
     await browser.close();
   }
 });
+
+test('physics in wasm is bit-identical to native', async () => {
+  const browser = await openBrowser();
+  try {
+    await browser.page.goto(`${BASE_URL}?scene=basic`);
+    await waitForStats(browser.page, (s) => s.frame >= 1);
+    const steps = 300;
+    const wasm = await browser.page.evaluate((n) => window.wobble.physicsHash(n), steps);
+    const native = execFileSync(BIN, ['hash', '--steps', String(steps)], { encoding: 'utf8' }).trim();
+    console.log(`physics hash after ${steps} steps of every integrator: wasm ${wasm}, native ${native}`);
+    assert.match(native, /^[0-9a-f]{16}$/);
+    assert.equal(wasm, native);
+  } finally {
+    await browser.close();
+  }
+});

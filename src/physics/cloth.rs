@@ -1,0 +1,161 @@
+//! Cloth as a rectangular grid with stretch, shear and bend springs.
+
+use glam::Vec3;
+
+use super::params::{finite, positive};
+use super::{ParticleId, PhysicsError, SpringKind, SpringKindParams, SpringMesh};
+
+/// Plain data describing a cloth grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClothDesc {
+    /// Particles per row (>= 2).
+    pub width: u32,
+    /// Rows (>= 2).
+    pub height: u32,
+    /// Distance between neighbouring particles in metres.
+    pub spacing: f32,
+    /// Position of particle (0, 0).
+    pub origin: Vec3,
+    /// Direction of increasing column index (normalised by the builder).
+    pub u_axis: Vec3,
+    /// Direction of increasing row index (normalised by the builder).
+    pub v_axis: Vec3,
+    /// Mass of each particle in kg.
+    pub particle_mass: f32,
+    /// Springs to the 4 neighbours.
+    pub stretch: SpringKindParams,
+    /// Springs along both diagonals of each cell.
+    pub shear: SpringKindParams,
+    /// Springs to the particles two apart along rows and columns.
+    pub bend: SpringKindParams,
+    /// Grid coordinates `(column, row)` of pinned particles.
+    pub pinned: Vec<(u32, u32)>,
+}
+
+impl Default for ClothDesc {
+    fn default() -> Self {
+        Self {
+            width: 16,
+            height: 16,
+            spacing: 0.1,
+            origin: Vec3::ZERO,
+            u_axis: Vec3::X,
+            v_axis: Vec3::Z,
+            particle_mass: 0.01,
+            stretch: SpringKindParams::new(100.0, 0.05),
+            shear: SpringKindParams::new(50.0, 0.05),
+            bend: SpringKindParams::new(10.0, 0.01),
+            pinned: Vec::new(),
+        }
+    }
+}
+
+/// A cloth: its spring mesh and grid shape. Particle `(i, j)` is index `j * width + i`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cloth {
+    /// Particles and springs.
+    pub mesh: SpringMesh,
+    /// Particles per row.
+    pub width: u32,
+    /// Rows.
+    pub height: u32,
+    /// Kind of the stretch springs.
+    pub stretch_kind: SpringKind,
+    /// Kind of the shear springs.
+    pub shear_kind: SpringKind,
+    /// Kind of the bend springs.
+    pub bend_kind: SpringKind,
+}
+
+impl Cloth {
+    /// Particle at column `i`, row `j`.
+    pub fn particle(&self, i: u32, j: u32) -> ParticleId {
+        ParticleId(j * self.width + i)
+    }
+}
+
+/// Builds a cloth grid. Springs are emitted particle by particle in row-major order, so the force loop
+/// walks memory nearly sequentially.
+pub fn build_cloth(desc: &ClothDesc) -> Result<Cloth, PhysicsError> {
+    let (w, h) = (desc.width, desc.height);
+    if w < 2 || h < 2 {
+        return Err(PhysicsError::ClothTooSmall {
+            width: w,
+            height: h,
+        });
+    }
+    if u64::from(w) * u64::from(h) >= u64::from(u32::MAX) {
+        return Err(PhysicsError::TooManyParticles);
+    }
+    positive("spacing", desc.spacing)?;
+    positive("particle_mass", desc.particle_mass)?;
+    for c in desc
+        .origin
+        .to_array()
+        .into_iter()
+        .chain(desc.u_axis.to_array())
+        .chain(desc.v_axis.to_array())
+    {
+        finite("cloth axis/origin", c)?;
+    }
+    let (u, v) = (
+        desc.u_axis.normalize_or_zero(),
+        desc.v_axis.normalize_or_zero(),
+    );
+    if u == Vec3::ZERO || v == Vec3::ZERO || u.cross(v).length_squared() < 1e-6 {
+        return Err(PhysicsError::InvalidParameter {
+            name: "u_axis/v_axis",
+            value: f64::from(u.dot(v)),
+            expected: "two non-zero, non-parallel directions",
+        });
+    }
+
+    let mut mesh = SpringMesh::new();
+    let stretch_kind = mesh.add_kind(desc.stretch)?;
+    let shear_kind = mesh.add_kind(desc.shear)?;
+    let bend_kind = mesh.add_kind(desc.bend)?;
+    for j in 0..h {
+        for i in 0..w {
+            let p = desc.origin + u * (i as f32 * desc.spacing) + v * (j as f32 * desc.spacing);
+            mesh.add_particle(p, desc.particle_mass)?;
+        }
+    }
+    let id = |i: u32, j: u32| ParticleId(j * w + i);
+    for j in 0..h {
+        for i in 0..w {
+            if i + 1 < w {
+                mesh.add_spring(id(i, j), id(i + 1, j), stretch_kind)?;
+            }
+            if j + 1 < h {
+                mesh.add_spring(id(i, j), id(i, j + 1), stretch_kind)?;
+            }
+            if i + 1 < w && j + 1 < h {
+                mesh.add_spring(id(i, j), id(i + 1, j + 1), shear_kind)?;
+                mesh.add_spring(id(i + 1, j), id(i, j + 1), shear_kind)?;
+            }
+            if i + 2 < w {
+                mesh.add_spring(id(i, j), id(i + 2, j), bend_kind)?;
+            }
+            if j + 2 < h {
+                mesh.add_spring(id(i, j), id(i, j + 2), bend_kind)?;
+            }
+        }
+    }
+    for &(i, j) in &desc.pinned {
+        if i >= w || j >= h {
+            return Err(PhysicsError::ParticleOutOfRange {
+                index: j.saturating_mul(w).saturating_add(i),
+                count: (w * h) as usize,
+            });
+        }
+        mesh.particles.pin(id(i, j))?;
+    }
+    Ok(Cloth {
+        mesh,
+        width: w,
+        height: h,
+        stretch_kind,
+        shear_kind,
+        bend_kind,
+    })
+}

@@ -1,0 +1,175 @@
+//! The physics layer's error type.
+
+use std::fmt;
+
+/// Why a triangle was rejected as degenerate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DegenerateReason {
+    /// Two corners name the same (welded) vertex.
+    RepeatedVertex,
+    /// The three corners are distinct but collinear (or coincide), so the triangle has no area.
+    ZeroArea,
+}
+
+/// Everything that can go wrong building or configuring a physics object.
+///
+/// Each message names the offending item (triangle, vertex or parameter) so a user can fix the input.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PhysicsError {
+    /// A numeric parameter is NaN, infinite or outside its allowed range.
+    InvalidParameter {
+        /// Which parameter, e.g. `"stiffness"`.
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// What the value must be, e.g. `"finite and >= 0"`.
+        expected: &'static str,
+    },
+    /// The mesh has no vertices or no triangles.
+    EmptyMesh {
+        /// Number of vertices given.
+        vertices: usize,
+        /// Number of indices given.
+        indices: usize,
+    },
+    /// The index list cannot be split into triangles.
+    IndexCountNotMultipleOf3 {
+        /// The number of indices given.
+        count: usize,
+    },
+    /// A triangle refers to a vertex that does not exist.
+    IndexOutOfRange {
+        /// The triangle (index / 3).
+        triangle: usize,
+        /// The index value found.
+        index: u32,
+        /// How many vertices there are.
+        vertex_count: usize,
+    },
+    /// A vertex position is NaN or infinite.
+    NonFiniteVertex {
+        /// The input vertex.
+        vertex: usize,
+    },
+    /// A vertex is not used by any triangle, so it would be a loose particle.
+    UnusedVertex {
+        /// The input vertex.
+        vertex: usize,
+    },
+    /// A triangle has no area.
+    DegenerateTriangle {
+        /// The triangle (index / 3).
+        triangle: usize,
+        /// What is wrong with it.
+        reason: DegenerateReason,
+    },
+    /// Two triangles use the same three (welded) vertices.
+    DuplicateTriangle {
+        /// The earlier triangle.
+        first: usize,
+        /// The later triangle.
+        second: usize,
+    },
+    /// A particle index is out of range (for example a pin or a spring end).
+    ParticleOutOfRange {
+        /// The index given.
+        index: u32,
+        /// How many particles there are.
+        count: usize,
+    },
+    /// A spring joins a particle to itself or two particles at the same place (no direction).
+    ZeroLengthSpring {
+        /// First end.
+        a: u32,
+        /// Second end.
+        b: u32,
+    },
+    /// A spring names a kind that was never added.
+    UnknownSpringKind {
+        /// The kind index given.
+        kind: u16,
+        /// How many kinds exist.
+        count: usize,
+    },
+    /// The mesh's parallel arrays disagree in length (it was edited by hand).
+    InconsistentMesh {
+        /// Which arrays disagree.
+        what: &'static str,
+    },
+    /// More spring kinds than the compact kind index can address.
+    TooManySpringKinds,
+    /// More particles than a `u32` index can address.
+    TooManyParticles,
+    /// The cloth grid is too small.
+    ClothTooSmall {
+        /// Columns requested.
+        width: u32,
+        /// Rows requested.
+        height: u32,
+    },
+}
+
+impl fmt::Display for PhysicsError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::InvalidParameter { name, value, expected } => {
+                write!(f, "parameter `{name}` is {value}, but it must be {expected}")
+            }
+            Self::EmptyMesh { vertices, indices } => write!(
+                f,
+                "mesh is empty ({vertices} vertices, {indices} indices): a soft body needs at least one triangle"
+            ),
+            Self::IndexCountNotMultipleOf3 { count } => write!(
+                f,
+                "index count {count} is not a multiple of 3: the index list must hold whole triangles"
+            ),
+            Self::IndexOutOfRange { triangle, index, vertex_count } => write!(
+                f,
+                "triangle {triangle} uses vertex {index}, but the mesh has only {vertex_count} vertices"
+            ),
+            Self::NonFiniteVertex { vertex } => {
+                write!(f, "vertex {vertex} has a NaN or infinite coordinate")
+            }
+            Self::UnusedVertex { vertex } => write!(
+                f,
+                "vertex {vertex} is not used by any triangle; remove it from the export"
+            ),
+            Self::DegenerateTriangle { triangle, reason } => match reason {
+                DegenerateReason::RepeatedVertex => write!(
+                    f,
+                    "triangle {triangle} is degenerate: two of its corners are the same vertex (after welding)"
+                ),
+                DegenerateReason::ZeroArea => write!(
+                    f,
+                    "triangle {triangle} is degenerate: its corners are collinear, so it has zero area"
+                ),
+            },
+            Self::DuplicateTriangle { first, second } => write!(
+                f,
+                "triangles {first} and {second} use the same three vertices (after welding); remove one"
+            ),
+            Self::ParticleOutOfRange { index, count } => {
+                write!(f, "particle {index} does not exist (there are {count} particles)")
+            }
+            Self::ZeroLengthSpring { a, b } => write!(
+                f,
+                "spring between particles {a} and {b} has zero rest length; it has no direction"
+            ),
+            Self::UnknownSpringKind { kind, count } => {
+                write!(f, "spring kind {kind} does not exist (there are {count} kinds)")
+            }
+            Self::InconsistentMesh { what } => write!(
+                f,
+                "mesh arrays disagree in length ({what}); build meshes with SpringMesh's add_* methods"
+            ),
+            Self::TooManySpringKinds => write!(f, "too many spring kinds (at most 65536)"),
+            Self::TooManyParticles => write!(f, "too many particles (at most 2^32 - 1)"),
+            Self::ClothTooSmall { width, height } => write!(
+                f,
+                "cloth grid {width} x {height} is too small: it needs at least 2 x 2 particles"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for PhysicsError {}

@@ -1,0 +1,357 @@
+//! Time integration: the run-time selectable [`Integrator`], its [`StepConfig`], and the [`Stepper`]
+//! that owns every scratch buffer so a step never allocates.
+
+mod explicit_euler;
+mod implicit_euler;
+mod rk4;
+mod symplectic_euler;
+mod verlet;
+mod xpbd;
+
+use std::fmt;
+
+use glam::Vec3;
+
+use super::params::{non_negative, positive};
+use super::springs::clamp_velocities;
+use super::{accumulate_forces, Environment, PhysicsError, SpringKindParams, SpringMesh, Springs};
+
+/// The integration scheme, selectable at run time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Integrator {
+    /// Forward Euler: position from the old velocity, velocity from the old force. The seed's
+    /// baseline; pair it with [`StepConfig::max_speed`] as the seed did.
+    ExplicitEuler,
+    /// Semi-implicit Euler: velocity first, then position from the new velocity.
+    SymplecticEuler,
+    /// Velocity Verlet (kick-drift-kick). The damping force in the second half-kick is evaluated with
+    /// the half-step velocity, which keeps one force evaluation per substep.
+    VelocityVerlet,
+    /// Classical fourth-order Runge-Kutta on positions and velocities (4 force evaluations).
+    Rk4,
+    /// Backward Euler linearised once per substep (Baraff and Witkin 1998), solved matrix-free by
+    /// Jacobi-preconditioned conjugate gradient.
+    ImplicitEuler,
+    /// Extended position-based dynamics with small steps (Macklin et al. 2019): springs are distance
+    /// constraints with compliance `1/k`; spring damping `b` becomes XPBD constraint damping.
+    Xpbd,
+}
+
+impl Integrator {
+    /// Every integrator, in a fixed order.
+    pub const ALL: [Integrator; 6] = [
+        Self::ExplicitEuler,
+        Self::SymplecticEuler,
+        Self::VelocityVerlet,
+        Self::Rk4,
+        Self::ImplicitEuler,
+        Self::Xpbd,
+    ];
+
+    /// Short stable name (used in files and reports).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::ExplicitEuler => "explicit_euler",
+            Self::SymplecticEuler => "symplectic_euler",
+            Self::VelocityVerlet => "velocity_verlet",
+            Self::Rk4 => "rk4",
+            Self::ImplicitEuler => "implicit_euler",
+            Self::Xpbd => "xpbd",
+        }
+    }
+
+    /// Force evaluations per substep (a rough cost model; implicit adds CG iterations).
+    pub const fn evaluations_per_substep(self) -> u32 {
+        match self {
+            Self::Rk4 => 4,
+            _ => 1,
+        }
+    }
+}
+
+impl fmt::Display for Integrator {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Everything a step needs besides the mesh.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepConfig {
+    /// The scheme.
+    pub integrator: Integrator,
+    /// Time advanced by one [`Stepper::step`] call, in seconds (0 < dt <= 1).
+    pub dt: f32,
+    /// Each step is split into this many equal substeps (>= 1).
+    pub substeps: u32,
+    /// Gravity and drag.
+    pub environment: Environment,
+    /// After each substep, free particles faster than this (m/s) are slowed to it. The seed used this
+    /// with explicit Euler; any integrator honours it.
+    pub max_speed: Option<f32>,
+    /// Most conjugate-gradient iterations per implicit substep (>= 1).
+    pub cg_iterations: u32,
+    /// Conjugate gradient stops when the residual norm falls below this times the right-hand side's.
+    pub cg_tolerance: f32,
+    /// Constraint passes per XPBD substep (>= 1; the paper's small-steps method uses 1).
+    pub xpbd_iterations: u32,
+}
+
+impl StepConfig {
+    /// Defaults for one integrator: 1 substep, default environment, 50 CG iterations at 1e-4,
+    /// 1 XPBD iteration, speed capped at 100 m/s for explicit Euler only.
+    pub fn new(integrator: Integrator, dt: f32) -> Self {
+        Self {
+            integrator,
+            dt,
+            substeps: 1,
+            environment: Environment::default(),
+            max_speed: (integrator == Integrator::ExplicitEuler).then_some(100.0),
+            cg_iterations: 50,
+            cg_tolerance: 1e-4,
+            xpbd_iterations: 1,
+        }
+    }
+
+    /// The recommended game default, chosen from the lab's measurements (docs/lab/report.md).
+    pub fn game_default() -> Self {
+        Self {
+            substeps: 8,
+            ..Self::new(Integrator::Xpbd, 1.0 / 60.0)
+        }
+    }
+
+    /// Rejects absurd time steps and counts, and NaN or negative parameters.
+    pub fn validate(&self) -> Result<(), PhysicsError> {
+        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 1.0) {
+            return Err(PhysicsError::InvalidParameter {
+                name: "dt",
+                value: self.dt.into(),
+                expected: "finite, > 0 and <= 1 second",
+            });
+        }
+        let count = |name, v: u32| {
+            if (1..=1_000_000).contains(&v) {
+                Ok(())
+            } else {
+                Err(PhysicsError::InvalidParameter {
+                    name,
+                    value: v.into(),
+                    expected: "between 1 and 1000000",
+                })
+            }
+        };
+        count("substeps", self.substeps)?;
+        count("cg_iterations", self.cg_iterations)?;
+        count("xpbd_iterations", self.xpbd_iterations)?;
+        non_negative("cg_tolerance", self.cg_tolerance)?;
+        if let Some(s) = self.max_speed {
+            positive("max_speed", s)?;
+        }
+        self.environment.validate()
+    }
+
+    /// Length of one substep in seconds.
+    pub fn substep_dt(&self) -> f32 {
+        self.dt / self.substeps as f32
+    }
+}
+
+/// Buffers reused by every step; sized on first use and resized only when the mesh's size changes.
+#[derive(Debug, Default, Clone)]
+pub(crate) struct Scratch {
+    particles: usize,
+    springs: usize,
+    kinds: usize,
+    pub(crate) acc: Vec<Vec3>,
+    pub(crate) xt: Vec<Vec3>,
+    pub(crate) vt: Vec<Vec3>,
+    pub(crate) sx: Vec<Vec3>,
+    pub(crate) sv: Vec<Vec3>,
+    pub(crate) mass: Vec<f32>,
+    pub(crate) diag: Vec<f32>,
+    pub(crate) rhs: Vec<Vec3>,
+    pub(crate) dv: Vec<Vec3>,
+    pub(crate) r: Vec<Vec3>,
+    pub(crate) z: Vec<Vec3>,
+    pub(crate) p: Vec<Vec3>,
+    pub(crate) q: Vec<Vec3>,
+    pub(crate) dir: Vec<Vec3>,
+    pub(crate) coef: Vec<[f32; 3]>,
+    pub(crate) lambda: Vec<f32>,
+    pub(crate) kind_coef: Vec<[f32; 2]>,
+}
+
+impl Scratch {
+    /// Sizes the buffers; returns true when the mesh's shape changed (so it must be re-validated).
+    fn ensure(&mut self, n: usize, m: usize, k: usize) -> bool {
+        if self.particles == n && self.springs == m && self.kinds == k && !self.acc.is_empty() {
+            return false;
+        }
+        for v in [
+            &mut self.acc,
+            &mut self.xt,
+            &mut self.vt,
+            &mut self.sx,
+            &mut self.sv,
+            &mut self.rhs,
+            &mut self.dv,
+            &mut self.r,
+            &mut self.z,
+            &mut self.p,
+            &mut self.q,
+        ] {
+            v.resize(n, Vec3::ZERO);
+        }
+        self.mass.resize(n, 0.0);
+        self.diag.resize(n, 0.0);
+        self.dir.resize(m, Vec3::ZERO);
+        self.coef.resize(m, [0.0; 3]);
+        self.lambda.resize(m, 0.0);
+        self.kind_coef.resize(k, [0.0; 2]);
+        (self.particles, self.springs, self.kinds) = (n, m, k);
+        true
+    }
+}
+
+/// Advances spring meshes in time with one configured integrator.
+///
+/// ```
+/// use wobble::physics::{build_cloth, ClothDesc, Integrator, StepConfig, Stepper};
+/// let mut cloth = build_cloth(&ClothDesc { pinned: vec![(0, 0)], ..ClothDesc::default() })?;
+/// let mut stepper = Stepper::new(StepConfig { substeps: 4, ..StepConfig::new(Integrator::Xpbd, 1.0 / 60.0) })?;
+/// for _ in 0..60 {
+///     stepper.step(&mut cloth.mesh)?;
+/// }
+/// # Ok::<(), wobble::physics::PhysicsError>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct Stepper {
+    config: StepConfig,
+    scratch: Scratch,
+    cg_iterations_used: u32,
+}
+
+impl Stepper {
+    /// A stepper with a validated configuration (buffers are allocated by the first step).
+    pub fn new(config: StepConfig) -> Result<Self, PhysicsError> {
+        config.validate()?;
+        Ok(Self {
+            config,
+            scratch: Scratch::default(),
+            cg_iterations_used: 0,
+        })
+    }
+
+    /// The configuration in use.
+    pub fn config(&self) -> &StepConfig {
+        &self.config
+    }
+
+    /// Switches configuration (integrator, dt, ...) keeping the buffers.
+    pub fn set_config(&mut self, config: StepConfig) -> Result<(), PhysicsError> {
+        config.validate()?;
+        self.config = config;
+        Ok(())
+    }
+
+    /// Conjugate-gradient iterations summed over the last step's substeps (implicit Euler only).
+    pub fn cg_iterations_used(&self) -> u32 {
+        self.cg_iterations_used
+    }
+
+    /// Advances `mesh` by `dt`: `substeps` times, evaluate the spring forces once from the start of
+    /// the substep, integrate, then apply the seed's clamp (kinds with a tolerance) and the speed cap.
+    ///
+    /// Fails only when the mesh is inconsistent (checked whenever its size changes).
+    pub fn step(&mut self, mesh: &mut SpringMesh) -> Result<(), PhysicsError> {
+        let n = mesh.particles.len();
+        let p = &mesh.particles;
+        if p.vel.len() != n || p.force.len() != n || p.inv_mass.len() != n {
+            return Err(PhysicsError::InconsistentMesh {
+                what: "particle pos/vel/force/inv_mass",
+            });
+        }
+        if mesh.springs.rest.len() != mesh.springs.ends.len()
+            || mesh.springs.kind.len() != mesh.springs.ends.len()
+        {
+            return Err(PhysicsError::InconsistentMesh {
+                what: "spring ends/rest/kind",
+            });
+        }
+        if self.scratch.ensure(n, mesh.springs.len(), mesh.kinds.len()) {
+            if let Err(e) = mesh.validate() {
+                // Forget the sizes so the next call checks again.
+                self.scratch.particles = usize::MAX;
+                return Err(e);
+            }
+        }
+        let h = self.config.substep_dt();
+        let clamp = mesh.kinds.iter().any(|k| k.tolerance.is_some());
+        self.cg_iterations_used = 0;
+        if self.config.integrator == Integrator::VelocityVerlet {
+            verlet::prime(mesh, &self.config, &mut self.scratch);
+        }
+        for _ in 0..self.config.substeps {
+            match self.config.integrator {
+                Integrator::ExplicitEuler => explicit_euler::substep(mesh, &self.config, h),
+                Integrator::SymplecticEuler => symplectic_euler::substep(mesh, &self.config, h),
+                Integrator::VelocityVerlet => {
+                    verlet::substep(mesh, &self.config, &mut self.scratch, h)
+                }
+                Integrator::Rk4 => rk4::substep(mesh, &self.config, &mut self.scratch, h),
+                Integrator::ImplicitEuler => {
+                    self.cg_iterations_used +=
+                        implicit_euler::substep(mesh, &self.config, &mut self.scratch, h);
+                }
+                Integrator::Xpbd => xpbd::substep(mesh, &self.config, &mut self.scratch, h),
+            }
+            finish_substep(mesh, &self.config, clamp);
+        }
+        Ok(())
+    }
+}
+
+/// Applies the seed's clamp and the speed cap after a substep.
+fn finish_substep(mesh: &mut SpringMesh, config: &StepConfig, clamp: bool) {
+    let p = &mut mesh.particles;
+    if clamp {
+        clamp_velocities(&mesh.springs, &mesh.kinds, &p.pos, &mut p.vel, &p.inv_mass);
+    }
+    if let Some(max) = config.max_speed {
+        let max2 = max * max;
+        for (v, &w) in p.vel.iter_mut().zip(&p.inv_mass) {
+            let s2 = v.dot(*v);
+            if w > 0.0 && s2 > max2 {
+                *v *= max / s2.sqrt();
+            }
+        }
+    }
+}
+
+/// Evaluates accelerations at state (`pos`, `vel`): spring forces into `force`, then
+/// `a = F w + g - c v` for free particles and 0 for pinned ones.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "plain slices keep the hot loop borrow-friendly"
+)]
+pub(crate) fn accelerations(
+    springs: &Springs,
+    kinds: &[SpringKindParams],
+    inv_mass: &[f32],
+    env: &Environment,
+    pos: &[Vec3],
+    vel: &[Vec3],
+    force: &mut [Vec3],
+    acc: &mut [Vec3],
+) {
+    accumulate_forces(springs, kinds, pos, vel, force);
+    let (g, c) = (env.gravity, env.air_drag);
+    for (((a, &f), &v), &w) in acc.iter_mut().zip(force.iter()).zip(vel).zip(inv_mass) {
+        *a = if w > 0.0 {
+            f * w + (g - v * c)
+        } else {
+            Vec3::ZERO
+        };
+    }
+}

@@ -1,0 +1,158 @@
+//! A spring mesh: particles, springs and the kind table they share.
+
+use glam::Vec3;
+
+use super::springs::{potential_energy, spring_length};
+use super::{
+    Environment, ParticleId, Particles, PhysicsError, SpringKind, SpringKindParams, Springs,
+};
+
+/// Particles joined by springs; each spring's parameters live once per kind in `kinds`.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SpringMesh {
+    /// The point masses.
+    pub particles: Particles,
+    /// The springs (index pairs, rest lengths, kinds).
+    pub springs: Springs,
+    /// Parameters per kind, indexed by [`SpringKind`].
+    pub kinds: Vec<SpringKindParams>,
+}
+
+impl SpringMesh {
+    /// An empty mesh.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds a spring kind after validating its parameters.
+    pub fn add_kind(&mut self, params: SpringKindParams) -> Result<SpringKind, PhysicsError> {
+        params.validate()?;
+        let id = u16::try_from(self.kinds.len()).map_err(|_| PhysicsError::TooManySpringKinds)?;
+        self.kinds.push(params);
+        Ok(SpringKind(id))
+    }
+
+    /// Adds a particle at rest (see [`Particles::push`]).
+    pub fn add_particle(&mut self, pos: Vec3, mass: f32) -> Result<ParticleId, PhysicsError> {
+        self.particles.push(pos, mass)
+    }
+
+    /// Adds a spring from A to B whose rest length is their current distance.
+    pub fn add_spring(
+        &mut self,
+        a: ParticleId,
+        b: ParticleId,
+        kind: SpringKind,
+    ) -> Result<(), PhysicsError> {
+        let count = self.particles.len();
+        let pa = *self
+            .particles
+            .pos
+            .get(a.0 as usize)
+            .ok_or(PhysicsError::ParticleOutOfRange { index: a.0, count })?;
+        let pb = *self
+            .particles
+            .pos
+            .get(b.0 as usize)
+            .ok_or(PhysicsError::ParticleOutOfRange { index: b.0, count })?;
+        if kind.0 as usize >= self.kinds.len() {
+            return Err(PhysicsError::UnknownSpringKind {
+                kind: kind.0,
+                count: self.kinds.len(),
+            });
+        }
+        let rest = spring_length(pa, pb);
+        if rest <= 0.0 {
+            return Err(PhysicsError::ZeroLengthSpring { a: a.0, b: b.0 });
+        }
+        self.springs.ends.push([a.0, b.0]);
+        self.springs.rest.push(rest);
+        self.springs.kind.push(kind.0);
+        Ok(())
+    }
+
+    /// Replaces one kind's parameters (for tuning at run time).
+    pub fn set_kind(
+        &mut self,
+        kind: SpringKind,
+        params: SpringKindParams,
+    ) -> Result<(), PhysicsError> {
+        params.validate()?;
+        let count = self.kinds.len();
+        let slot = self
+            .kinds
+            .get_mut(kind.0 as usize)
+            .ok_or(PhysicsError::UnknownSpringKind {
+                kind: kind.0,
+                count,
+            })?;
+        *slot = params;
+        Ok(())
+    }
+
+    /// Kinetic energy in joules.
+    pub fn kinetic_energy(&self) -> f64 {
+        self.particles.kinetic_energy()
+    }
+
+    /// Elastic energy of the springs in joules.
+    pub fn spring_energy(&self) -> f64 {
+        potential_energy(&self.springs, &self.kinds, &self.particles.pos)
+    }
+
+    /// Total mechanical energy in joules: kinetic + elastic + gravitational (free particles only,
+    /// height measured from the origin along `-gravity`).
+    pub fn energy(&self, env: &Environment) -> f64 {
+        let g = env.gravity.as_dvec3();
+        let gravity: f64 = self
+            .particles
+            .pos
+            .iter()
+            .zip(&self.particles.inv_mass)
+            .filter(|(_, &w)| w > 0.0)
+            .map(|(p, &w)| -p.as_dvec3().dot(g) / f64::from(w))
+            .sum();
+        self.kinetic_energy() + self.spring_energy() + gravity
+    }
+
+    /// The largest relative stretch `|l - L0| / L0` over all springs.
+    pub fn worst_stretch(&self) -> f32 {
+        let pos = &self.particles.pos;
+        self.springs
+            .ends
+            .iter()
+            .zip(&self.springs.rest)
+            .map(|(&[a, b], &rest)| {
+                (spring_length(pos[a as usize], pos[b as usize]) - rest).abs() / rest
+            })
+            .fold(0.0, f32::max)
+    }
+
+    /// True when every position and velocity is finite.
+    pub fn is_finite(&self) -> bool {
+        self.particles.pos.iter().all(|p| p.is_finite())
+            && self.particles.vel.iter().all(|v| v.is_finite())
+    }
+
+    /// Checks that every spring refers to existing particles and kinds, so the step can index freely.
+    pub fn validate(&self) -> Result<(), PhysicsError> {
+        let count = self.particles.len();
+        for (&[a, b], &kind) in self.springs.ends.iter().zip(&self.springs.kind) {
+            for i in [a, b] {
+                if i as usize >= count {
+                    return Err(PhysicsError::ParticleOutOfRange { index: i, count });
+                }
+            }
+            if kind as usize >= self.kinds.len() {
+                return Err(PhysicsError::UnknownSpringKind {
+                    kind,
+                    count: self.kinds.len(),
+                });
+            }
+        }
+        for k in &self.kinds {
+            k.validate()?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,22 @@
+//! Mass-spring physics: particles (structure-of-arrays), springs with per-kind parameters, soft-body
+//! and cloth builders, six run-time selectable integrators, and a determinism hash.
+
+mod cloth;
+mod error;
+mod hash;
+pub mod integrate;
+mod mesh;
+mod params;
+mod particles;
+mod soft_body;
+mod springs;
+
+pub use cloth::{build_cloth, Cloth, ClothDesc};
+pub use error::{DegenerateReason, PhysicsError};
+pub use hash::{reference_hash_run, state_hash};
+pub use integrate::{Integrator, StepConfig, Stepper};
+pub use mesh::SpringMesh;
+pub use params::Environment;
+pub use particles::{ParticleId, Particles};
+pub use soft_body::{build_soft_body, SoftBody, SoftBodyDesc};
+pub use springs::{accumulate_forces, spring_length, SpringKind, SpringKindParams, Springs};
