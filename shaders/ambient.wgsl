@@ -11,3 +11,8 @@ fn fs_main(s: SurfaceOut) -> @location(0) vec4<f32> {
     let ambient = mix(globals.ground.rgb, globals.sky.rgb, 0.5 + 0.5 * n.y);
     return vec4<f32>(surface_albedo(s) * ambient, 1.0);
 }
+
+@vertex
+fn vs_deform(v: DeformVertexIn, inst: InstanceIn) -> SurfaceOut {
+    return deform_surface_vertex(v, inst);
+}

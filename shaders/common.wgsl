@@ -84,3 +84,37 @@ fn surface_albedo(s: SurfaceOut) -> vec3<f32> {
     }
     return s.albedo;
 }
+
+// Mirrors DeformVertex in src/render/deform.rs: a corner of a deforming triangle carries its
+// triangle's other two corners, so the shader can compute the face normal (the seed's trick).
+struct DeformVertexIn {
+    @location(11) position: vec3<f32>,
+    @location(12) prev: vec3<f32>,
+    @location(13) next: vec3<f32>,
+    // Smooth mode: the CPU normal. Sphere mode: x is the concavity sign.
+    @location(14) normal: vec3<f32>,
+};
+
+// Normal of a deforming body; material.z picks the mode (0 face, 1 smooth, 2 sphere) and the
+// sphere centre rides in the w components of the (identity) normal matrix.
+fn deform_normal(v: DeformVertexIn, inst: InstanceIn) -> vec3<f32> {
+    let mode = inst.material.z;
+    if (mode < 0.5) {
+        return cross(v.next - v.position, v.prev - v.position);
+    }
+    if (mode < 1.5) {
+        return v.normal;
+    }
+    let centre = vec3<f32>(inst.normal_from_local_0.w, inst.normal_from_local_1.w, inst.normal_from_local_2.w);
+    return (v.position - centre) * v.normal.x;
+}
+
+fn deform_surface_vertex(v: DeformVertexIn, inst: InstanceIn) -> SurfaceOut {
+    var out: SurfaceOut;
+    out.clip = globals.clip_from_world * vec4<f32>(v.position, 1.0);
+    out.world_pos = v.position;
+    out.world_normal = deform_normal(v, inst);
+    out.albedo = inst.albedo.rgb;
+    out.material = inst.material;
+    return out;
+}

@@ -30,3 +30,8 @@ fn fs_main(s: SurfaceOut) -> @location(0) vec4<f32> {
     let radiance = light.radiance.rgb * attenuation;
     return vec4<f32>((surface_albedo(s) * diffuse + specular) * radiance, 1.0);
 }
+
+@vertex
+fn vs_deform(v: DeformVertexIn, inst: InstanceIn) -> SurfaceOut {
+    return deform_surface_vertex(v, inst);
+}

@@ -5,7 +5,7 @@
 //! The same scene and step count always give the same state, in the page and natively.
 
 use crate::extract::{extract_frame, ExtractedFrame};
-use crate::game::{Game, InputState};
+use crate::game::{BodyError, Game, InputState};
 use crate::scene::SceneDesc;
 
 /// Frame-loop limits.
@@ -77,18 +77,18 @@ pub struct App {
 }
 
 impl App {
-    /// Starts a validated scene.
-    pub fn new(scene: SceneDesc, config: LoopConfig) -> Self {
+    /// Starts a validated scene; fails if one of its bodies cannot be built.
+    pub fn new(scene: SceneDesc, config: LoopConfig) -> Result<Self, BodyError> {
         let fixed_dt = scene.world.fixed_dt;
-        Self {
+        Ok(Self {
             clock: FixedClock::new(f64::from(fixed_dt), config),
-            game: Game::new(scene),
+            game: Game::new(scene)?,
             fixed_dt,
             steps: 0,
             frames: 0,
             step_limit: None,
             input: InputState::default(),
-        }
+        })
     }
 
     /// Stops stepping once `limit` fixed steps have run (tests compare frames at a known step).
@@ -178,7 +178,7 @@ mod tests {
     #[test]
     fn step_limit_holds_the_state() {
         let scene = crate::scene::load_scene("basic").expect("basic loads");
-        let mut app = App::new(scene, LoopConfig::default());
+        let mut app = App::new(scene, LoopConfig::default()).expect("builds");
         app.set_step_limit(Some(5));
         for _ in 0..10 {
             app.frame(0.05, &InputState::default());
@@ -190,8 +190,8 @@ mod tests {
     #[test]
     fn frame_by_frame_equals_fixed_stepping() {
         let scene = crate::scene::load_scene("basic").expect("basic loads");
-        let mut by_frames = App::new(scene.clone(), LoopConfig::default());
-        let mut stepped = App::new(scene, LoopConfig::default());
+        let mut by_frames = App::new(scene.clone(), LoopConfig::default()).expect("builds");
+        let mut stepped = App::new(scene, LoopConfig::default()).expect("builds");
         // Uneven frame times, as a browser gives; what counts is the step count.
         for i in 0..50 {
             by_frames.frame(0.004 + 0.003 * f64::from(i % 5), &InputState::default());

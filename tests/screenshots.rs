@@ -91,3 +91,17 @@ fn two_point_lights_cast_overlapping_coloured_shadows() {
 fn camera_inside_a_shadow_volume_sees_correct_shadows() {
     check("inside-shadow", "inside-shadow", 0, (320, 180), STRICT);
 }
+
+#[test]
+fn soft_bodies_and_cloth_deform_and_cast_shadows() {
+    // After one second: the jelly cube has landed and squashed, the cloth drapes over the
+    // sphere; both cast shadow volumes built from their deformed triangles.
+    check("jelly-120", "jelly", 120, (320, 180), STRICT);
+}
+
+#[test]
+fn normal_modes_face_sphere_approximation_and_smooth() {
+    // Left to right: a cube with face normals (computed in the vertex shader), the same cube
+    // with the sphere approximation, a ball with face normals, a ball with smooth CPU normals.
+    check("normals", "normals", 0, (400, 160), STRICT);
+}

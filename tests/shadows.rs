@@ -7,8 +7,9 @@ use wobble::scene::load_scene;
 fn capture(scene: &str) -> Rgba {
     let scene = load_scene(scene).unwrap_or_else(|e| panic!("{e}"));
     let mut headless = Headless::new().unwrap_or_else(|e| panic!("needs a GPU adapter: {e}"));
+    let app = App::new(scene, LoopConfig::default()).unwrap_or_else(|e| panic!("{e}"));
     headless
-        .capture(&App::new(scene, LoopConfig::default()), 320, 180)
+        .capture(&app, 320, 180)
         .unwrap_or_else(|e| panic!("{e}"))
 }
 

@@ -6,7 +6,10 @@ mod gpu;
 pub use gpu::{GpuGlobals, GpuInstance, GpuLight, LIGHT_UNIFORM_STRIDE};
 
 use crate::game::Game;
+use crate::scene::NormalMode;
 use glam::{Mat4, Quat, Vec3, Vec4};
+use std::ops::Range;
+use std::sync::Arc;
 
 /// Built-in meshes the renderer owns.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -96,6 +99,31 @@ pub struct ExtractedFrame {
     pub lights: Vec<ExtractedLight>,
     /// Objects to draw.
     pub instances: Vec<ExtractedInstance>,
+    /// Deforming bodies to draw.
+    pub deformables: Vec<ExtractedDeformable>,
+    /// Positions of every deforming body, one after another (see `ExtractedDeformable::positions`).
+    pub deform_positions: Vec<Vec3>,
+}
+
+/// A deforming body (jelly, cloth): its current particle positions and how to draw them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExtractedDeformable {
+    /// Stable identity across frames (the renderer keeps its buffers by it).
+    pub key: usize,
+    /// Triangles in particle indices (shared, not copied).
+    pub triangles: Arc<[[u32; 3]]>,
+    /// This body's surface positions in `ExtractedFrame::deform_positions`.
+    pub positions: Range<usize>,
+    /// Open sheet: drawn and shadowed from both sides.
+    pub two_sided: bool,
+    /// Grid shape, for grid normals.
+    pub grid: Option<(usize, usize)>,
+    /// Centre for the sphere normal approximation.
+    pub centre: Vec3,
+    /// How normals are made.
+    pub normals: NormalMode,
+    /// Linear albedo.
+    pub albedo: Vec3,
 }
 
 impl Default for ExtractedFrame {
@@ -111,6 +139,8 @@ impl Default for ExtractedFrame {
             },
             lights: Vec::new(),
             instances: Vec::new(),
+            deformables: Vec::new(),
+            deform_positions: Vec::new(),
         }
     }
 }
@@ -201,6 +231,33 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
             checker_tile: 0.0,
             specular: 0.5,
             casts_shadow: desc.casts_shadow,
+        });
+    }
+    extract_deformables(game, out);
+}
+
+/// Copies the deforming bodies' positions (reusing `out`'s buffers).
+fn extract_deformables(game: &Game, out: &mut ExtractedFrame) {
+    out.deformables.clear();
+    out.deform_positions.clear();
+    for (key, body) in game.bodies.list.iter().enumerate() {
+        let start = out.deform_positions.len();
+        let pos = &body.mesh.particles.pos;
+        out.deform_positions
+            .extend_from_slice(&pos[..body.surface_particles.min(pos.len())]);
+        let centre = body
+            .centre
+            .and_then(|c| pos.get(c).copied())
+            .unwrap_or(Vec3::ZERO);
+        out.deformables.push(ExtractedDeformable {
+            key,
+            triangles: Arc::clone(&body.triangles),
+            positions: start..out.deform_positions.len(),
+            two_sided: body.two_sided,
+            grid: body.grid,
+            centre,
+            normals: body.normals,
+            albedo: srgb_to_linear(body.color),
         });
     }
 }

@@ -1,10 +1,13 @@
 //! Simulation state of a running scene and the player's controls. No GPU or web types.
 
 mod balls;
+mod bodies;
 mod camera;
+mod contacts;
 mod input;
 
 pub use balls::Balls;
+pub use bodies::{Bodies, BodyError, Deformable};
 pub use camera::OrbitCamera;
 pub use input::InputState;
 
@@ -18,6 +21,8 @@ pub struct Game {
     pub scene: SceneDesc,
     /// Dynamic spheres.
     pub balls: Balls,
+    /// Jellies and cloth.
+    pub bodies: Bodies,
     /// The view.
     pub camera: OrbitCamera,
     gravity: Vec3,
@@ -25,16 +30,18 @@ pub struct Game {
 
 impl Game {
     /// Builds the simulation state of a validated scene.
-    pub fn new(scene: SceneDesc) -> Self {
+    pub fn new(scene: SceneDesc) -> Result<Self, BodyError> {
         let balls = Balls::from_scene(&scene);
+        let bodies = Bodies::from_scene(&scene)?;
         let camera = OrbitCamera::from_desc(&scene.camera);
         let gravity = Vec3::from_array(scene.world.gravity);
-        Self {
+        Ok(Self {
             scene,
             balls,
+            bodies,
             camera,
             gravity,
-        }
+        })
     }
 
     /// Applies one frame's input (camera controls); called once per frame, not per step.
@@ -45,5 +52,9 @@ impl Game {
     /// Advances the simulation by one fixed step.
     pub fn step(&mut self, dt: f32) {
         self.balls.step(dt, self.gravity);
+        if let Err(e) = self.bodies.step() {
+            // Only a mesh edited into inconsistency fails; keep running rather than crash.
+            log::error!("physics step failed: {e}");
+        }
     }
 }

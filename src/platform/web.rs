@@ -80,7 +80,8 @@ pub async fn start_wobble(
     };
     surface.configure(&ctx.device, &config);
     let renderer = Renderer::new(&ctx.device, view_format);
-    let mut app = App::new(scene, LoopConfig::default());
+    let mut app =
+        App::new(scene, LoopConfig::default()).map_err(|e| JsError::new(&e.to_string()))?;
     app.set_step_limit(
         step_limit
             .filter(|s| s.is_finite() && *s >= 0.0)

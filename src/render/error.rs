@@ -16,6 +16,8 @@ pub enum RenderError {
     Surface(String),
     /// Reading a frame back failed.
     Readback(String),
+    /// The scene to capture could not be built.
+    Scene(String),
 }
 
 impl fmt::Display for RenderError {
@@ -25,6 +27,7 @@ impl fmt::Display for RenderError {
             Self::Device(e) => write!(f, "the GPU adapter refused a device: {e}"),
             Self::Surface(e) => write!(f, "cannot draw to the surface: {e}"),
             Self::Readback(e) => write!(f, "cannot read the frame back: {e}"),
+            Self::Scene(e) => write!(f, "cannot build the scene: {e}"),
         }
     }
 }

@@ -54,76 +54,14 @@ impl MeshData {
         mesh
     }
 
-    /// A geodesic sphere of radius 1: an icosahedron subdivided `levels` times. No seams and
-    /// no degenerate pole triangles, so it welds into a closed mesh for shadow volumes.
+    /// A geodesic sphere of radius 1 with smooth normals (see [`crate::scene::shapes::icosphere`]).
     pub fn icosphere(levels: u32) -> Self {
-        let t = (1.0 + 5.0f32.sqrt()) / 2.0;
-        let mut points: Vec<Vec3> = [
-            (-1.0, t, 0.0),
-            (1.0, t, 0.0),
-            (-1.0, -t, 0.0),
-            (1.0, -t, 0.0),
-            (0.0, -1.0, t),
-            (0.0, 1.0, t),
-            (0.0, -1.0, -t),
-            (0.0, 1.0, -t),
-            (t, 0.0, -1.0),
-            (t, 0.0, 1.0),
-            (-t, 0.0, -1.0),
-            (-t, 0.0, 1.0),
-        ]
-        .iter()
-        .map(|&(x, y, z)| Vec3::new(x, y, z).normalize())
-        .collect();
-        let mut faces: Vec<[u32; 3]> = vec![
-            [0, 11, 5],
-            [0, 5, 1],
-            [0, 1, 7],
-            [0, 7, 10],
-            [0, 10, 11],
-            [1, 5, 9],
-            [5, 11, 4],
-            [11, 10, 2],
-            [10, 7, 6],
-            [7, 1, 8],
-            [3, 9, 4],
-            [3, 4, 2],
-            [3, 2, 6],
-            [3, 6, 8],
-            [3, 8, 9],
-            [4, 9, 5],
-            [2, 4, 11],
-            [6, 2, 10],
-            [8, 6, 7],
-            [9, 8, 1],
-        ];
-        for _ in 0..levels {
-            // Each edge's midpoint is made once, keyed by its sorted end indices.
-            let mut midpoints: Vec<((u32, u32), u32)> = Vec::new();
-            let mut midpoint = |a: u32, b: u32, points: &mut Vec<Vec3>| {
-                let key = (a.min(b), a.max(b));
-                if let Some(&(_, m)) = midpoints.iter().find(|(k, _)| *k == key) {
-                    return m;
-                }
-                points.push(((points[a as usize] + points[b as usize]) * 0.5).normalize());
-                let m = points.len() as u32 - 1;
-                midpoints.push((key, m));
-                m
-            };
-            let mut next = Vec::with_capacity(faces.len() * 4);
-            for [a, b, c] in faces {
-                let ab = midpoint(a, b, &mut points);
-                let bc = midpoint(b, c, &mut points);
-                let ca = midpoint(c, a, &mut points);
-                next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
-            }
-            faces = next;
-        }
+        let shape = crate::scene::shapes::icosphere(levels);
         let mut mesh = Self::default();
-        for p in points {
+        for p in shape.positions {
             mesh.push_vertex(p, p);
         }
-        mesh.indices = faces.into_iter().flatten().collect();
+        mesh.indices = shape.indices;
         mesh
     }
 

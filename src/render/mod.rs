@@ -3,9 +3,11 @@
 
 mod context;
 pub mod culling;
+mod deform;
 mod error;
 mod gpu_mesh;
 mod mesh;
+pub mod normals;
 mod passes;
 mod pipelines;
 mod renderer;

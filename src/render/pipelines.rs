@@ -1,6 +1,7 @@
 //! Pipeline state for each pass. The depth-stencil format and the vertex layouts are shared,
 //! so every scene pipeline can draw in the same render pass as the others.
 
+use super::deform::DeformVertex;
 use super::mesh::GpuVertex;
 use super::shaders;
 use super::targets::{DEPTH_FORMAT, HDR_FORMAT};
@@ -16,6 +17,12 @@ pub struct Pipelines {
     pub light: wgpu::RenderPipeline,
     /// HDR to output.
     pub tonemap: wgpu::RenderPipeline,
+    /// The same three passes for deforming bodies (their own vertex format).
+    pub deform_ambient: wgpu::RenderPipeline,
+    /// Deforming bodies' shadow volumes.
+    pub deform_volume: wgpu::RenderPipeline,
+    /// Deforming bodies' light pass.
+    pub deform_light: wgpu::RenderPipeline,
 }
 
 const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 2] =
@@ -25,12 +32,19 @@ const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 9] = wgpu::vertex_attr_array!
     6 => Float32x4, 7 => Float32x4, 8 => Float32x4, 9 => Float32x4, 10 => Float32x4
 ];
 
-fn vertex_buffers() -> [Option<wgpu::VertexBufferLayout<'static>>; 2] {
+const DEFORM_ATTRIBUTES: [wgpu::VertexAttribute; 4] =
+    wgpu::vertex_attr_array![11 => Float32x3, 12 => Float32x3, 13 => Float32x3, 14 => Float32x3];
+
+fn vertex_buffers(deform: bool) -> [Option<wgpu::VertexBufferLayout<'static>>; 2] {
+    let (stride, attributes): (usize, &'static [wgpu::VertexAttribute]) = match deform {
+        false => (std::mem::size_of::<GpuVertex>(), &VERTEX_ATTRIBUTES),
+        true => (std::mem::size_of::<DeformVertex>(), &DEFORM_ATTRIBUTES),
+    };
     [
         Some(wgpu::VertexBufferLayout {
-            array_stride: std::mem::size_of::<GpuVertex>() as u64,
+            array_stride: stride as u64,
             step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &VERTEX_ATTRIBUTES,
+            attributes,
         }),
         Some(wgpu::VertexBufferLayout {
             array_stride: std::mem::size_of::<GpuInstance>() as u64,
@@ -58,8 +72,10 @@ const UNSHADOWED: wgpu::StencilFaceState = wgpu::StencilFaceState {
     pass_op: wgpu::StencilOperation::Keep,
 };
 
+#[derive(Clone)]
 struct SceneDesc<'a> {
     label: &'a str,
+    deform: bool,
     module: &'a wgpu::ShaderModule,
     layout: &'a wgpu::PipelineLayout,
     depth_write: bool,
@@ -71,14 +87,14 @@ struct SceneDesc<'a> {
 }
 
 fn scene_pipeline(device: &wgpu::Device, d: SceneDesc<'_>) -> wgpu::RenderPipeline {
-    let buffers = vertex_buffers();
+    let buffers = vertex_buffers(d.deform);
     let targets = [d.color];
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(d.label),
         layout: Some(d.layout),
         vertex: wgpu::VertexState {
             module: d.module,
-            entry_point: Some("vs_main"),
+            entry_point: Some(if d.deform { "vs_deform" } else { "vs_main" }),
             compilation_options: Default::default(),
             buffers: &buffers,
         },
@@ -130,47 +146,43 @@ impl Pipelines {
             })
         };
         let ambient_module = shaders::scene_module(device, "ambient.wgsl", shaders::AMBIENT);
-        let ambient = scene_pipeline(
-            device,
-            SceneDesc {
-                label: "ambient",
-                module: &ambient_module,
-                layout: &layout,
-                depth_write: true,
-                depth_compare: wgpu::CompareFunction::Less,
-                stencil: wgpu::StencilState::default(),
-                cull_mode: Some(wgpu::Face::Back),
-                unclipped_depth: false,
-                color: hdr_target(None),
-            },
-        );
+        let ambient_desc = SceneDesc {
+            label: "ambient",
+            deform: false,
+            module: &ambient_module,
+            layout: &layout,
+            depth_write: true,
+            depth_compare: wgpu::CompareFunction::Less,
+            stencil: wgpu::StencilState::default(),
+            cull_mode: Some(wgpu::Face::Back),
+            unclipped_depth: false,
+            color: hdr_target(None),
+        };
         let volume_module =
             shaders::scene_module(device, "shadow_volume.wgsl", shaders::SHADOW_VOLUME);
-        let volume = scene_pipeline(
-            device,
-            SceneDesc {
-                label: "shadow volumes",
-                module: &volume_module,
-                layout: &layout,
-                depth_write: false,
-                // Less, not LessEqual: a front cap lying on its own surface must count as
-                // behind it, or every caster would shadow its own lit side.
-                depth_compare: wgpu::CompareFunction::Less,
-                stencil: wgpu::StencilState {
-                    front: z_fail_face(wgpu::StencilOperation::DecrementWrap),
-                    back: z_fail_face(wgpu::StencilOperation::IncrementWrap),
-                    read_mask: 0xff,
-                    write_mask: 0xff,
-                },
-                cull_mode: None,
-                unclipped_depth,
-                color: Some(wgpu::ColorTargetState {
-                    format: HDR_FORMAT,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::empty(),
-                }),
+        let volume_desc = SceneDesc {
+            label: "shadow volumes",
+            deform: false,
+            module: &volume_module,
+            layout: &layout,
+            depth_write: false,
+            // Less, not LessEqual: a front cap lying on its own surface must count as
+            // behind it, or every caster would shadow its own lit side.
+            depth_compare: wgpu::CompareFunction::Less,
+            stencil: wgpu::StencilState {
+                front: z_fail_face(wgpu::StencilOperation::DecrementWrap),
+                back: z_fail_face(wgpu::StencilOperation::IncrementWrap),
+                read_mask: 0xff,
+                write_mask: 0xff,
             },
-        );
+            cull_mode: None,
+            unclipped_depth,
+            color: Some(wgpu::ColorTargetState {
+                format: HDR_FORMAT,
+                blend: None,
+                write_mask: wgpu::ColorWrites::empty(),
+            }),
+        };
         let light_module = shaders::scene_module(device, "light.wgsl", shaders::LIGHT);
         let additive = wgpu::BlendState {
             color: wgpu::BlendComponent {
@@ -180,31 +192,48 @@ impl Pipelines {
             },
             alpha: wgpu::BlendComponent::REPLACE,
         };
-        let light = scene_pipeline(
-            device,
-            SceneDesc {
-                label: "light",
-                module: &light_module,
-                layout: &layout,
-                depth_write: false,
-                depth_compare: wgpu::CompareFunction::Equal,
-                stencil: wgpu::StencilState {
-                    front: UNSHADOWED,
-                    back: UNSHADOWED,
-                    read_mask: 0xff,
-                    write_mask: 0,
-                },
-                cull_mode: Some(wgpu::Face::Back),
-                unclipped_depth: false,
-                color: hdr_target(Some(additive)),
+        let light_desc = SceneDesc {
+            label: "light",
+            deform: false,
+            module: &light_module,
+            layout: &layout,
+            depth_write: false,
+            depth_compare: wgpu::CompareFunction::Equal,
+            stencil: wgpu::StencilState {
+                front: UNSHADOWED,
+                back: UNSHADOWED,
+                read_mask: 0xff,
+                write_mask: 0,
             },
-        );
+            cull_mode: Some(wgpu::Face::Back),
+            unclipped_depth: false,
+            color: hdr_target(Some(additive)),
+        };
+        let both = |d: SceneDesc<'_>, deform_label: &str| {
+            (
+                scene_pipeline(device, d.clone()),
+                scene_pipeline(
+                    device,
+                    SceneDesc {
+                        label: deform_label,
+                        deform: true,
+                        ..d
+                    },
+                ),
+            )
+        };
+        let (ambient, deform_ambient) = both(ambient_desc, "deform ambient");
+        let (volume, deform_volume) = both(volume_desc, "deform shadow volumes");
+        let (light, deform_light) = both(light_desc, "deform light");
         let tonemap = tonemap_pipeline(device, tonemap_layout, output_format);
         Self {
             ambient,
             volume,
             light,
             tonemap,
+            deform_ambient,
+            deform_volume,
+            deform_light,
         }
     }
 }

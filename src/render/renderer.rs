@@ -2,6 +2,7 @@
 //! additive lighting pass masked by the stencil, then tone mapping into the caller's view.
 
 use super::culling::{light_reaches, Frustum};
+use super::deform::DeformGpu;
 use super::gpu_mesh::{GpuMeshes, MESH_SLOTS};
 use super::passes::{FramePass, PassStats};
 use super::pipelines::Pipelines;
@@ -43,6 +44,10 @@ pub struct Renderer {
     slots: [SlotInstances; MESH_SLOTS],
     targets: Option<FrameTargets>,
     stats: PassStats,
+    /// Per deforming body (by its key): buffers built on first sight.
+    deform: Vec<Option<DeformGpu>>,
+    /// This frame's deforming bodies: (key, instance index).
+    deform_draws: Vec<(usize, u32)>,
 }
 
 fn uniform_entry(binding: u32, dynamic: bool, size: u64) -> wgpu::BindGroupLayoutEntry {
@@ -132,6 +137,8 @@ impl Renderer {
             slots: Default::default(),
             targets: None,
             stats: PassStats::default(),
+            deform: Vec::new(),
+            deform_draws: Vec::new(),
         }
     }
 
@@ -148,6 +155,11 @@ impl Renderer {
     /// Shadow-volume geometry sizes: (cap triangles, edge quads) per caster mesh.
     pub fn volume_sizes(&self) -> [(usize, usize); MESH_SLOTS] {
         self.meshes.volume_sizes
+    }
+
+    /// (cap triangles, edge quads) of each deforming body's volume, by key.
+    pub fn deform_volume_sizes(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.deform.iter().flatten().map(|d| d.volume_size)
     }
 
     /// Draws `frame` into `target` (of `width` x `height` pixels). A zero-sized target draws
@@ -207,9 +219,20 @@ impl Renderer {
             a: 1.0,
         };
         let mut pass = begin_scene_pass(encoder, targets, FramePass::Ambient, Some(clear), true);
-        pass.set_pipeline(&self.pipelines.ambient);
         pass.set_bind_group(0, &self.scene_bind_group, &[0]);
-        self.meshes.bind_surfaces(&mut pass, &self.instances);
+        self.draw_surfaces(&mut pass, false);
+        self.stats.passes += 1;
+    }
+
+    /// Every surface, static then deforming: ambient pipelines, or the light's when `lit`.
+    fn draw_surfaces(&mut self, pass: &mut wgpu::RenderPass<'_>, lit: bool) {
+        let p = &self.pipelines;
+        let (fixed, deforming) = match lit {
+            false => (&p.ambient, &p.deform_ambient),
+            true => (&p.light, &p.deform_light),
+        };
+        pass.set_pipeline(fixed);
+        self.meshes.bind_surfaces(pass, &self.instances);
         for (slot, instances) in self.slots.iter().enumerate() {
             if !instances.all.is_empty() {
                 pass.draw_indexed(
@@ -220,7 +243,14 @@ impl Renderer {
                 self.stats.surface_draws += 1;
             }
         }
-        self.stats.passes += 1;
+        pass.set_pipeline(deforming);
+        for &(key, instance) in &self.deform_draws {
+            if let Some(Some(body)) = self.deform.get(key) {
+                body.bind(pass, &self.instances);
+                pass.draw_indexed(0..body.surface_indices, 0, instance..instance + 1);
+                self.stats.surface_draws += 1;
+            }
+        }
     }
 
     fn light_pass(
@@ -253,20 +283,26 @@ impl Renderer {
                 }
             }
         }
-        // 2. The light, added where the stencil is still zero.
-        pass.set_pipeline(&self.pipelines.light);
-        pass.set_stencil_reference(0);
-        self.meshes.bind_surfaces(&mut pass, &self.instances);
-        for (slot, instances) in self.slots.iter().enumerate() {
-            if !instances.all.is_empty() {
-                pass.draw_indexed(
-                    self.meshes.surface_ranges[slot].clone(),
-                    0,
-                    instances.all.clone(),
-                );
-                self.stats.surface_draws += 1;
+        pass.set_pipeline(&self.pipelines.deform_volume);
+        for &(key, instance) in &self.deform_draws {
+            let Some(Some(body)) = self.deform.get(key) else {
+                continue;
+            };
+            let Some(count) = body.volume_indices else {
+                continue;
+            };
+            let (centre, radius) = body.bounds;
+            if light_reaches(light, centre, radius) && frustum.sees_volume(centre, radius, light) {
+                body.bind(&mut pass, &self.instances);
+                pass.draw_indexed(0..count, 0, instance..instance + 1);
+                self.stats.volume_draws += 1;
+            } else {
+                self.stats.volumes_culled += 1;
             }
         }
+        // 2. The light, added where the stencil is still zero.
+        pass.set_stencil_reference(0);
+        self.draw_surfaces(&mut pass, true);
         self.stats.passes += 1;
         self.stats.lights_drawn += 1;
     }
@@ -331,6 +367,7 @@ impl Renderer {
             }
             instances.all = start..self.instance_scratch.len() as u32;
         }
+        self.upload_deformables(device, queue, frame);
         if self.instance_scratch.len() > self.instance_capacity {
             self.instance_capacity = self.instance_scratch.len().next_power_of_two();
             self.instances = instance_buffer(device, self.instance_capacity);
@@ -340,6 +377,48 @@ impl Renderer {
             0,
             bytemuck::cast_slice(&self.instance_scratch),
         );
+    }
+}
+
+impl Renderer {
+    /// Builds buffers for bodies seen for the first time, refills every body's corners, and
+    /// appends one instance per body (identity transform; albedo, normal mode, sphere centre).
+    fn upload_deformables(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        frame: &ExtractedFrame,
+    ) {
+        self.deform_draws.clear();
+        for body in &frame.deformables {
+            let Some(positions) = frame.deform_positions.get(body.positions.clone()) else {
+                continue;
+            };
+            if self.deform.len() <= body.key {
+                self.deform.resize_with(body.key + 1, || None);
+            }
+            let gpu = self.deform[body.key]
+                .get_or_insert_with(|| DeformGpu::new(device, body, positions));
+            gpu.update(queue, body, positions);
+            let mode = match body.normals {
+                crate::scene::NormalMode::Face => 0.0,
+                crate::scene::NormalMode::Smooth => 1.0,
+                crate::scene::NormalMode::Sphere => 2.0,
+            };
+            let c = body.centre;
+            self.deform_draws
+                .push((body.key, self.instance_scratch.len() as u32));
+            self.instance_scratch.push(GpuInstance {
+                world_from_local: glam::Mat4::IDENTITY.to_cols_array_2d(),
+                normal_from_local: [
+                    [1.0, 0.0, 0.0, c.x],
+                    [0.0, 1.0, 0.0, c.y],
+                    [0.0, 0.0, 1.0, c.z],
+                ],
+                albedo: body.albedo.extend(1.0).to_array(),
+                material: [0.0, 0.25, mode, 0.0],
+            });
+        }
     }
 }
 

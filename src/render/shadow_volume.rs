@@ -68,6 +68,10 @@ pub struct ShadowVolumeMesh {
     pub indices: Vec<u32>,
     /// Triangles of the source (doubled when two-sided).
     pub cap_triangles: usize,
+    /// For each vertex, the input vertex it copies (deforming meshes refill positions from it).
+    pub corner_sources: Vec<u32>,
+    /// For each cap triangle, the input triangle it copies (the back sheet repeats them).
+    pub cap_sources: Vec<u32>,
     /// One per edge.
     pub edge_quads: usize,
 }
@@ -126,16 +130,21 @@ impl ShadowVolumeMesh {
             )));
         }
         let (welded, remap) = weld_positions(positions);
+        // One input vertex per welded position, to map volume vertices back to the input.
+        let mut representative = vec![u32::MAX; welded.len()];
+        for (i, &w) in remap.iter().enumerate() {
+            if representative[w as usize] == u32::MAX {
+                representative[w as usize] = i as u32;
+            }
+        }
         let mut triangles: Vec<[u32; 3]> = Vec::with_capacity(indices.len() / 3 * 2);
-        for t in indices.chunks_exact(3) {
-            let tri = [
-                remap[t[0] as usize],
-                remap[t[1] as usize],
-                remap[t[2] as usize],
-            ];
+        let mut sources: Vec<u32> = Vec::with_capacity(indices.len() / 3 * 2);
+        for (ti, t) in indices.chunks_exact(3).enumerate() {
+            let tri = [t[0], t[1], t[2]].map(|i| remap[i as usize]);
             let [p0, p1, p2] = tri.map(|i| welded[i as usize]);
             if (p1 - p0).cross(p2 - p0).length_squared() > 0.0 {
                 triangles.push(tri);
+                sources.push(ti as u32);
             }
         }
         // The back sheet gets its own vertex numbers so its interior edges pair among
@@ -147,12 +156,16 @@ impl ShadowVolumeMesh {
                 .map(|t| [t[0] + sheet, t[2] + sheet, t[1] + sheet])
                 .collect();
             triangles.extend(back);
+            sources.extend_from_within(..);
         }
         let mut mesh = Self {
             cap_triangles: triangles.len(),
+            cap_sources: sources,
             ..Self::default()
         };
         for tri in &triangles {
+            mesh.corner_sources
+                .extend(tri.map(|i| representative[(i % sheet) as usize]));
             let [p0, p1, p2] = tri.map(|i| welded[(i % sheet) as usize]);
             let normal = (p1 - p0).cross(p2 - p0).normalize();
             let base = mesh.vertices.len() as u32;
@@ -302,6 +315,8 @@ mod tests {
         // Two sheets of 2 triangles: each sheet's diagonal, plus 4 boundary edges joining them.
         assert_eq!(two_sided.cap_triangles, 4);
         assert_eq!(two_sided.edge_quads, 6);
+        assert_eq!(two_sided.cap_sources, vec![0, 1, 0, 1]);
+        assert_eq!(&two_sided.corner_sources[..3], &plane.indices[..3]);
         assert_eq!(two_sided.edge_quads * 2, two_sided.cap_triangles * 3);
     }
 

@@ -15,6 +15,8 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
         "inside-shadow",
         include_str!("../../assets/scenes/inside-shadow.json"),
     ),
+    ("jelly", include_str!("../../assets/scenes/jelly.json")),
+    ("normals", include_str!("../../assets/scenes/normals.json")),
 ];
 
 pub(super) fn builtin_scene_text(name: &str) -> Option<&'static str> {

@@ -28,6 +28,87 @@ pub struct SceneDesc {
     /// Spheres: static, or dynamic when they have a velocity.
     #[serde(default)]
     pub spheres: Vec<SphereDesc>,
+    /// Soft bodies.
+    #[serde(default)]
+    pub jellies: Vec<JellyDesc>,
+    /// Cloth sheets.
+    #[serde(default)]
+    pub cloths: Vec<ClothSheetDesc>,
+}
+
+/// The shape a jelly is built from.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum JellyShape {
+    /// A cube exported with split faces (welded by the builder).
+    Cube,
+    /// A geodesic ball.
+    Ball,
+}
+
+/// How a deforming body's normals are made each frame.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum NormalMode {
+    /// Flat: each triangle's normal, computed in the vertex shader.
+    #[default]
+    Face,
+    /// Smooth with a crease angle, on the CPU from a precomputed adjacency.
+    Smooth,
+    /// The seed's sphere approximation in the shader: position minus centre, with a per-vertex
+    /// sign for concave parts found by ray casts at load.
+    Sphere,
+}
+
+/// A soft body built from a triangle mesh (seed, Appendix A).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct JellyDesc {
+    /// Cube or ball.
+    pub shape: JellyShape,
+    /// Centre, metres.
+    pub centre: [f32; 3],
+    /// Edge length (cube) or diameter (ball), metres.
+    pub size: f32,
+    /// sRGB colour.
+    pub color: [f32; 3],
+    /// How normals are computed.
+    #[serde(default)]
+    pub normals: NormalMode,
+    /// Surface spring stiffness, N/m (volume springs get half).
+    #[serde(default = "default_jelly_stiffness")]
+    pub stiffness: f32,
+    /// Initial velocity, m/s.
+    #[serde(default)]
+    pub velocity: [f32; 3],
+}
+
+fn default_jelly_stiffness() -> f32 {
+    400.0
+}
+
+/// A rectangular cloth: a grid of particles `spacing` apart along two axes from `origin`.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ClothSheetDesc {
+    /// Corner at grid (0, 0), metres.
+    pub origin: [f32; 3],
+    /// Direction of the columns.
+    pub u_axis: [f32; 3],
+    /// Direction of the rows.
+    pub v_axis: [f32; 3],
+    /// Distance between neighbouring particles, metres.
+    pub spacing: f32,
+    /// Particles along u and v (2..=64).
+    pub resolution: [u32; 2],
+    /// Pinned particles as (column, row).
+    #[serde(default)]
+    pub pinned: Vec<[u32; 2]>,
+    /// sRGB colour.
+    pub color: [f32; 3],
+    /// How normals are computed (smooth uses the grid directly).
+    #[serde(default)]
+    pub normals: NormalMode,
 }
 
 /// A look-at camera.

@@ -137,6 +137,36 @@ impl Validator<'_> {
                 return Err(self.fail(format!("spheres[{i}].restitution"), "must be within 0..=1"));
             }
         }
+        for (i, j) in s.jellies.iter().enumerate() {
+            self.finite(&format!("jellies[{i}].centre"), &j.centre)?;
+            self.positive(&format!("jellies[{i}].size"), j.size)?;
+            self.colour(&format!("jellies[{i}].color"), &j.color)?;
+            self.positive(&format!("jellies[{i}].stiffness"), j.stiffness)?;
+            self.finite(&format!("jellies[{i}].velocity"), &j.velocity)?;
+        }
+        for (i, c) in s.cloths.iter().enumerate() {
+            self.finite(&format!("cloths[{i}].origin"), &c.origin)?;
+            self.nonzero_direction(&format!("cloths[{i}].u_axis"), &c.u_axis)?;
+            self.nonzero_direction(&format!("cloths[{i}].v_axis"), &c.v_axis)?;
+            self.positive(&format!("cloths[{i}].spacing"), c.spacing)?;
+            if c.resolution.iter().any(|r| !(2..=64).contains(r)) {
+                return Err(self.fail(
+                    format!("cloths[{i}].resolution"),
+                    "must be within 2..=64 on both axes",
+                ));
+            }
+            if let Some(k) = c
+                .pinned
+                .iter()
+                .position(|p| p[0] >= c.resolution[0] || p[1] >= c.resolution[1])
+            {
+                return Err(self.fail(
+                    format!("cloths[{i}].pinned[{k}]"),
+                    "must lie inside the resolution",
+                ));
+            }
+            self.colour(&format!("cloths[{i}].color"), &c.color)?;
+        }
         Ok(())
     }
 }

@@ -82,7 +82,8 @@ impl Headless {
         width: u32,
         height: u32,
     ) -> Result<Rgba, RenderError> {
-        let mut app = App::new(scene, LoopConfig::default());
+        let mut app = App::new(scene, LoopConfig::default())
+            .map_err(|e| RenderError::Scene(e.to_string()))?;
         app.step(steps);
         self.capture(&app, width, height)
     }

@@ -1,0 +1,145 @@
+//! Procedural shapes shared by the physics builders and the renderer (the project ships no
+//! third-party meshes): positions and counter-clockwise triangle indices.
+
+use glam::Vec3;
+
+/// An indexed triangle mesh.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Shape {
+    /// Vertex positions.
+    pub positions: Vec<Vec3>,
+    /// Three indices per triangle, counter-clockwise seen from outside.
+    pub indices: Vec<u32>,
+}
+
+/// A geodesic sphere of radius 1: an icosahedron subdivided `levels` times. No seams and no
+/// degenerate pole triangles, so it welds into a closed mesh.
+pub fn icosphere(levels: u32) -> Shape {
+    let t = (1.0 + 5.0f32.sqrt()) / 2.0;
+    let corners = [
+        (-1.0, t, 0.0),
+        (1.0, t, 0.0),
+        (-1.0, -t, 0.0),
+        (1.0, -t, 0.0),
+        (0.0, -1.0, t),
+        (0.0, 1.0, t),
+        (0.0, -1.0, -t),
+        (0.0, 1.0, -t),
+        (t, 0.0, -1.0),
+        (t, 0.0, 1.0),
+        (-t, 0.0, -1.0),
+        (-t, 0.0, 1.0),
+    ];
+    let mut points: Vec<Vec3> = corners
+        .iter()
+        .map(|&(x, y, z)| Vec3::new(x, y, z).normalize())
+        .collect();
+    let mut faces: Vec<[u32; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..levels {
+        // Each edge's midpoint is made once, keyed by its sorted end indices.
+        let mut midpoints: Vec<((u32, u32), u32)> = Vec::new();
+        let mut midpoint = |a: u32, b: u32, points: &mut Vec<Vec3>| {
+            let key = (a.min(b), a.max(b));
+            if let Some(&(_, m)) = midpoints.iter().find(|(k, _)| *k == key) {
+                return m;
+            }
+            points.push(((points[a as usize] + points[b as usize]) * 0.5).normalize());
+            let m = points.len() as u32 - 1;
+            midpoints.push((key, m));
+            m
+        };
+        let mut next = Vec::with_capacity(faces.len() * 4);
+        for [a, b, c] in faces {
+            let ab = midpoint(a, b, &mut points);
+            let bc = midpoint(b, c, &mut points);
+            let ca = midpoint(c, a, &mut points);
+            next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        faces = next;
+    }
+    Shape {
+        positions: points,
+        indices: faces.into_iter().flatten().collect(),
+    }
+}
+
+/// A cube of half extent 1 whose faces are `n` x `n` grids, exported the way a modelling
+/// package does: each face has its own vertices, so edges are split and need welding.
+pub fn cube_grid(n: u32) -> Shape {
+    let n = n.max(1);
+    let mut shape = Shape::default();
+    for axis in 0..3 {
+        for sign in [1.0f32, -1.0] {
+            let mut normal = Vec3::ZERO;
+            normal[axis] = sign;
+            let mut u = Vec3::ZERO;
+            u[(axis + 1) % 3] = 1.0;
+            let v = normal.cross(u);
+            let first = shape.positions.len() as u32;
+            for j in 0..=n {
+                for i in 0..=n {
+                    let (a, b) = (
+                        2.0 * i as f32 / n as f32 - 1.0,
+                        2.0 * j as f32 / n as f32 - 1.0,
+                    );
+                    shape.positions.push(normal + u * a + v * b);
+                }
+            }
+            let row = n + 1;
+            for j in 0..n {
+                for i in 0..n {
+                    let k = first + j * row + i;
+                    shape
+                        .indices
+                        .extend([k, k + 1, k + row + 1, k, k + row + 1, k + row]);
+                }
+            }
+        }
+    }
+    shape
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn outward(shape: &Shape) -> bool {
+        shape.indices.chunks(3).all(|t| {
+            let [a, b, c] = [t[0], t[1], t[2]].map(|i| shape.positions[i as usize]);
+            (b - a).cross(c - a).dot(a + b + c) > 0.0
+        })
+    }
+
+    #[test]
+    fn shapes_wind_outward() {
+        assert!(outward(&icosphere(2)));
+        assert!(outward(&cube_grid(3)));
+    }
+
+    #[test]
+    fn counts_follow_the_subdivision() {
+        assert_eq!(icosphere(2).indices.len(), 20 * 16 * 3);
+        assert_eq!(cube_grid(2).positions.len(), 6 * 9);
+    }
+}
