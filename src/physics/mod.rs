@@ -8,8 +8,10 @@ pub mod integrate;
 mod mesh;
 mod params;
 mod particles;
+pub mod quadtree;
 mod soft_body;
 mod springs;
+pub mod world;
 
 pub use cloth::{build_cloth, Cloth, ClothDesc};
 pub use error::{DegenerateReason, PhysicsError};

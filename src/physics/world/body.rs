@@ -1,0 +1,148 @@
+//! Dynamic bodies as the world stores them: deformables (soft bodies, cloth), balls and the player's
+//! kinematic capsule, with their bounding spheres and sleep state.
+
+use glam::Vec3;
+
+use super::desc::{DeformableKind, Material};
+use crate::physics::quadtree::ObjectId;
+use crate::physics::{SpringMesh, Stepper};
+
+/// A soft body or cloth inside the world.
+#[derive(Debug, Clone)]
+pub(crate) struct Deformable {
+    pub mesh: SpringMesh,
+    pub triangles: Vec<[u32; 3]>,
+    pub thickness: f32,
+    pub kind: DeformableKind,
+    pub stepper: Stepper,
+    /// Positions predicted for the end of the substep from gravity alone (stage 2).
+    pub pred: Vec<Vec3>,
+    /// Positions at the start of the substep (for positional friction).
+    pub start: Vec<Vec3>,
+    /// Spacing at which static edges are sampled against this body's faces: half its shortest
+    /// surface edge at rest.
+    pub feature_spacing: f32,
+}
+
+/// A rigid ball.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Ball {
+    pub pos: Vec3,
+    pub vel: Vec3,
+    pub pred: Vec3,
+    pub start: Vec3,
+    pub radius: f32,
+    pub inv_mass: f32,
+}
+
+/// The player's kinematic capsule (vertical core segment).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Capsule {
+    pub pos: Vec3,
+    pub vel: Vec3,
+    pub pred: Vec3,
+    pub start: Vec3,
+    pub half_height: f32,
+    pub radius: f32,
+}
+
+impl Capsule {
+    /// Core segment end points around a centre.
+    pub fn segment(&self, centre: Vec3) -> (Vec3, Vec3) {
+        let up = Vec3::new(0.0, self.half_height, 0.0);
+        (centre - up, centre + up)
+    }
+}
+
+/// The shape of a body and its state.
+#[derive(Debug, Clone)]
+pub(crate) enum Shape {
+    Deformable(Box<Deformable>),
+    Ball(Ball),
+    Capsule(Capsule),
+}
+
+/// One dynamic body.
+#[derive(Debug, Clone)]
+pub(crate) struct Body {
+    pub shape: Shape,
+    pub material: Material,
+    pub proxy: ObjectId,
+    /// Bounding sphere covering the start and predicted end of the current substep.
+    pub centre: Vec3,
+    pub radius: f32,
+    pub asleep: bool,
+    /// Seconds the body has been calm.
+    pub calm: f32,
+}
+
+impl Body {
+    /// Stage 2 for one body: predicted positions under gravity, then its swept bounding sphere.
+    pub fn predict(&mut self, gravity: Vec3, h: f32, margin: f32) {
+        match &mut self.shape {
+            Shape::Deformable(d) => {
+                let p = &d.mesh.particles;
+                let (mut lo, mut hi) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
+                // `World::mesh_mut` may have changed the particle count.
+                d.pred.resize(p.len(), Vec3::ZERO);
+                d.start.clear();
+                d.start.extend_from_slice(&p.pos);
+                for (((x, v), &w), pred) in
+                    p.pos.iter().zip(&p.vel).zip(&p.inv_mass).zip(&mut d.pred)
+                {
+                    let g = if w > 0.0 { gravity } else { Vec3::ZERO };
+                    *pred = *x + (*v + g * h) * h;
+                    lo = lo.min(*x).min(*pred);
+                    hi = hi.max(*x).max(*pred);
+                }
+                self.centre = (lo + hi) * 0.5;
+                self.radius = (hi - lo).length() * 0.5 + d.thickness + margin;
+            }
+            Shape::Ball(b) => {
+                b.start = b.pos;
+                b.pred = b.pos + (b.vel + gravity * h) * h;
+                self.centre = (b.pos + b.pred) * 0.5;
+                self.radius = (b.pred - b.pos).length() * 0.5 + b.radius + margin;
+            }
+            Shape::Capsule(c) => {
+                c.start = c.pos;
+                c.pred = c.pos + c.vel * h;
+                self.centre = (c.pos + c.pred) * 0.5;
+                self.radius = (c.pred - c.pos).length() * 0.5 + c.half_height + c.radius + margin;
+            }
+        }
+    }
+
+    /// Mean squared speed of the moving mass, for sleeping.
+    pub fn mean_speed2(&self) -> f32 {
+        match &self.shape {
+            Shape::Deformable(d) => {
+                let p = &d.mesh.particles;
+                let mut sum = 0.0;
+                for v in &p.vel {
+                    sum += v.dot(*v);
+                }
+                sum / p.vel.len().max(1) as f32
+            }
+            Shape::Ball(b) => b.vel.dot(b.vel),
+            Shape::Capsule(c) => c.vel.dot(c.vel),
+        }
+    }
+
+    /// Number of particles (a ball or capsule counts as one).
+    pub fn particle_count(&self) -> usize {
+        match &self.shape {
+            Shape::Deformable(d) => d.mesh.particles.len(),
+            _ => 1,
+        }
+    }
+
+    /// Stops all motion (when falling asleep).
+    pub fn freeze(&mut self) {
+        match &mut self.shape {
+            Shape::Deformable(d) => d.mesh.particles.vel.fill(Vec3::ZERO),
+            Shape::Ball(b) => b.vel = Vec3::ZERO,
+            Shape::Capsule(_) => {}
+        }
+    }
+}

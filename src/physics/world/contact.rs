@@ -1,0 +1,356 @@
+//! Contacts: what touches what, their geometry at predicted or current positions, and the two
+//! solvers (colliding impulses with restitution, resting impulses with positional correction).
+//!
+//! A contact's side `a` is a point with a radius (a particle with its body's thickness, a ball, or a
+//! static mesh's vertex or edge point with radius 0); side `b` is anything. The normal points from `b` to `a`; `depth > 0` means they overlap.
+
+use glam::Vec3;
+
+use super::body::{Body, Shape};
+use super::desc::{DeformableKind, Material};
+use super::geometry::{closest_on_segment, closest_on_triangle, direction_or, triangle_normal};
+use super::statics::StaticCollider;
+
+/// One side of a contact: up to three weighted particles of one body, a ball, the capsule, or a
+/// static collider (infinite mass).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Side {
+    Static(u32),
+    Particle(u32, u32),
+    Ball(u32),
+    Capsule(u32),
+    /// Body, triangle's particles, barycentric weights of the touched point.
+    Triangle(u32, [u32; 3], [f32; 3]),
+    /// A vertex or edge point of static collider `k` (pokes into soft bodies' faces).
+    Fixed(u32, Vec3),
+}
+
+/// A contact between two sides.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Contact {
+    pub a: Side,
+    pub b: Side,
+    pub normal: Vec3,
+    pub depth: f32,
+    /// Normal relative velocity when the contact was found (start of the substep).
+    pub vn0: f32,
+    pub material: Material,
+    /// Normal impulse accumulated by the colliding solver.
+    pub impulse: f32,
+}
+
+/// Position and radius of side `a`.
+fn point_of(bodies: &[Body], side: Side, predicted: bool) -> Option<(Vec3, f32)> {
+    match side {
+        Side::Particle(b, i) => match &bodies[b as usize].shape {
+            Shape::Deformable(d) => {
+                let x = if predicted {
+                    &d.pred
+                } else {
+                    &d.mesh.particles.pos
+                };
+                Some((x[i as usize], d.thickness))
+            }
+            _ => None,
+        },
+        Side::Ball(b) => match &bodies[b as usize].shape {
+            Shape::Ball(s) => Some((if predicted { s.pred } else { s.pos }, s.radius)),
+            _ => None,
+        },
+        Side::Fixed(_, p) => Some((p, 0.0)),
+        _ => None,
+    }
+}
+
+/// Recomputes a contact's normal and depth (and touched point) at predicted or current positions.
+/// `reach` is how far apart the surfaces may be and still count; returns false beyond it.
+pub(crate) fn evaluate(
+    c: &mut Contact,
+    bodies: &[Body],
+    statics: &[StaticCollider],
+    predicted: bool,
+    reach: f32,
+) -> bool {
+    let Some((p, ra)) = point_of(bodies, c.a, predicted) else {
+        return false;
+    };
+    let (normal, depth) = match c.b {
+        Side::Static(k) => match statics[k as usize].nearest(p, ra + reach) {
+            Some(hit) => (hit.normal, ra - hit.distance),
+            None => return false,
+        },
+        Side::Ball(_) => {
+            let Some((q, rb)) = point_of(bodies, c.b, predicted) else {
+                return false;
+            };
+            let (n, dist) = direction_or(p - q, Vec3::Y);
+            (n, ra + rb - dist)
+        }
+        Side::Capsule(j) => {
+            let Shape::Capsule(cap) = &bodies[j as usize].shape else {
+                return false;
+            };
+            let (s0, s1) = cap.segment(if predicted { cap.pred } else { cap.pos });
+            let (q, _) = closest_on_segment(p, s0, s1);
+            let (n, dist) = direction_or(p - q, Vec3::Y);
+            (n, ra + cap.radius - dist)
+        }
+        Side::Triangle(j, tri, ref mut w) => {
+            let Shape::Deformable(d) = &bodies[j as usize].shape else {
+                return false;
+            };
+            let x = if predicted {
+                &d.pred
+            } else {
+                &d.mesh.particles.pos
+            };
+            let [v0, v1, v2] = tri.map(|i| x[i as usize]);
+            let (q, bary) = closest_on_triangle(p, v0, v1, v2);
+            *w = bary;
+            let face = triangle_normal(v0, v1, v2);
+            let (mut dir, mut dist) = direction_or(p - q, face);
+            // Near the face's own direction, use the face normal: edge and vertex normals that
+            // tilt a little would otherwise push resting stacks sideways, step after step.
+            if dir.dot(face) > 0.9 {
+                (dir, dist) = (face, face.dot(p - q));
+            }
+            let rb = d.thickness;
+            if d.kind == DeformableKind::Soft && face.dot(p - v0) < 0.0 {
+                // Behind the face: the particle is inside the other body's skin.
+                (-dir, ra + rb + dist)
+            } else {
+                (dir, ra + rb - dist)
+            }
+        }
+        Side::Particle(..) | Side::Fixed(..) => return false,
+    };
+    c.normal = normal;
+    c.depth = depth;
+    depth > -reach
+}
+
+/// Velocity of a side.
+fn velocity(bodies: &[Body], side: Side) -> Vec3 {
+    let body = |b: u32| &bodies[b as usize];
+    match side {
+        Side::Static(_) | Side::Fixed(..) => Vec3::ZERO,
+        Side::Particle(b, i) => match &body(b).shape {
+            Shape::Deformable(d) => d.mesh.particles.vel[i as usize],
+            _ => Vec3::ZERO,
+        },
+        Side::Triangle(b, t, w) => match &body(b).shape {
+            Shape::Deformable(d) => {
+                let v = &d.mesh.particles.vel;
+                v[t[0] as usize] * w[0] + v[t[1] as usize] * w[1] + v[t[2] as usize] * w[2]
+            }
+            _ => Vec3::ZERO,
+        },
+        Side::Ball(b) => match &body(b).shape {
+            Shape::Ball(s) => s.vel,
+            _ => Vec3::ZERO,
+        },
+        Side::Capsule(b) => match &body(b).shape {
+            Shape::Capsule(c) => c.vel,
+            _ => Vec3::ZERO,
+        },
+    }
+}
+
+/// How far a side moved during this substep.
+fn displacement(bodies: &[Body], side: Side) -> Vec3 {
+    let body = |b: u32| &bodies[b as usize];
+    match side {
+        Side::Static(_) | Side::Fixed(..) => Vec3::ZERO,
+        Side::Particle(b, i) => match &body(b).shape {
+            Shape::Deformable(d) => d.mesh.particles.pos[i as usize] - d.start[i as usize],
+            _ => Vec3::ZERO,
+        },
+        Side::Triangle(b, t, w) => match &body(b).shape {
+            Shape::Deformable(d) => {
+                let (x, x0) = (&d.mesh.particles.pos, &d.start);
+                let m = |k: usize| (x[t[k] as usize] - x0[t[k] as usize]) * w[k];
+                m(0) + m(1) + m(2)
+            }
+            _ => Vec3::ZERO,
+        },
+        Side::Ball(b) => match &body(b).shape {
+            Shape::Ball(s) => s.pos - s.start,
+            _ => Vec3::ZERO,
+        },
+        Side::Capsule(b) => match &body(b).shape {
+            Shape::Capsule(c) => c.pred - c.start,
+            _ => Vec3::ZERO,
+        },
+    }
+}
+
+/// Positional Coulomb friction (Mueller et al. 2020, "Detailed rigid body simulation with extended
+/// position based dynamics"): undoes the relative sliding of this substep when it is within
+/// `friction * depth`, else a `friction * depth` share of it. This is what keeps stacks from creeping.
+fn positional_friction(bodies: &mut [Body], c: &Contact, depth: f32, w: f32) {
+    let dx = displacement(bodies, c.a) - displacement(bodies, c.b);
+    let slide = dx - c.normal * dx.dot(c.normal);
+    let (t, len) = direction_or(slide, Vec3::ZERO);
+    if len <= 0.0 {
+        return;
+    }
+    let undo = len.min(c.material.friction * depth);
+    let shift = t * (-undo / w);
+    apply(bodies, c.a, shift, true);
+    apply(bodies, c.b, -shift, true);
+}
+
+/// Effective inverse mass of a side along any direction (sleeping bodies are immovable).
+fn inv_mass(bodies: &[Body], side: Side) -> f32 {
+    let body = |b: u32| &bodies[b as usize];
+    match side {
+        Side::Static(_) | Side::Capsule(_) | Side::Fixed(..) => 0.0,
+        Side::Particle(b, i) => match &body(b).shape {
+            Shape::Deformable(d) if !body(b).asleep => d.mesh.particles.inv_mass[i as usize],
+            _ => 0.0,
+        },
+        Side::Triangle(b, t, w) => match &body(b).shape {
+            Shape::Deformable(d) if !body(b).asleep => {
+                let im = &d.mesh.particles.inv_mass;
+                (0..3).map(|k| w[k] * w[k] * im[t[k] as usize]).sum()
+            }
+            _ => 0.0,
+        },
+        Side::Ball(b) => match &body(b).shape {
+            Shape::Ball(s) if !body(b).asleep => s.inv_mass,
+            _ => 0.0,
+        },
+    }
+}
+
+/// Adds `k * w_i * inv_mass_i` to each particle's velocity (`shift` false) or position (true).
+fn apply(bodies: &mut [Body], side: Side, k: Vec3, shift: bool) {
+    let (b, tri, w, n) = match side {
+        Side::Particle(b, i) => (b, [i, 0, 0], [1.0, 0.0, 0.0], 1),
+        Side::Triangle(b, t, w) => (b, t, w, 3),
+        Side::Ball(b) => (b, [0; 3], [1.0, 0.0, 0.0], 0),
+        Side::Static(_) | Side::Capsule(_) | Side::Fixed(..) => return,
+    };
+    let body = &mut bodies[b as usize];
+    if body.asleep {
+        return;
+    }
+    match &mut body.shape {
+        Shape::Deformable(d) => {
+            let p = &mut d.mesh.particles;
+            for k_i in 0..n {
+                let i = tri[k_i] as usize;
+                let dv = k * (w[k_i] * p.inv_mass[i]);
+                if shift {
+                    p.pos[i] += dv;
+                } else {
+                    p.vel[i] += dv;
+                }
+            }
+        }
+        Shape::Ball(s) => {
+            if shift {
+                s.pos += k * s.inv_mass;
+            } else {
+                s.vel += k * s.inv_mass;
+            }
+        }
+        Shape::Capsule(_) => {}
+    }
+}
+
+/// Relative velocity `v_a - v_b` and the summed inverse mass.
+fn relative(bodies: &[Body], c: &Contact) -> (Vec3, f32) {
+    (
+        velocity(bodies, c.a) - velocity(bodies, c.b),
+        inv_mass(bodies, c.a) + inv_mass(bodies, c.b),
+    )
+}
+
+/// Records the start-of-substep normal velocity of a new contact.
+pub(crate) fn start_velocity(bodies: &[Body], c: &Contact) -> f32 {
+    relative(bodies, c).0.dot(c.normal)
+}
+
+/// Removes up to `limit` of tangential impulse (Coulomb) from the relative sliding velocity.
+fn friction(bodies: &mut [Body], c: &Contact, limit: f32) {
+    let (v, w) = relative(bodies, c);
+    if w <= 0.0 || limit <= 0.0 {
+        return;
+    }
+    let vt = v - c.normal * v.dot(c.normal);
+    let (t, speed) = direction_or(vt, Vec3::ZERO);
+    let jt = (speed / w).min(limit);
+    apply(bodies, c.a, t * -jt, false);
+    apply(bodies, c.b, t * jt, false);
+}
+
+/// Stage 4: colliding contacts (overlapping at the prediction and approaching faster than
+/// `resting_speed` at the start of the substep) get impulses that make them separate at
+/// `restitution` times the start-of-substep speed. Returns how many contacts bounced.
+pub(crate) fn solve_colliding(
+    contacts: &mut [Contact],
+    bodies: &mut [Body],
+    iterations: u32,
+    resting_speed: f32,
+) -> u64 {
+    let colliding = |c: &Contact| c.depth > 0.0 && c.vn0 < -resting_speed;
+    for _ in 0..iterations {
+        for c in contacts.iter_mut().filter(|c| colliding(c)) {
+            let (v, w) = relative(bodies, c);
+            if w <= 0.0 {
+                continue;
+            }
+            let target = -c.material.restitution * c.vn0;
+            let total = (c.impulse + (target - v.dot(c.normal)) / w).max(0.0);
+            let dj = total - c.impulse;
+            c.impulse = total;
+            apply(bodies, c.a, c.normal * dj, false);
+            apply(bodies, c.b, c.normal * -dj, false);
+        }
+    }
+    let mut count = 0;
+    for c in contacts.iter().filter(|c| colliding(c)) {
+        friction(bodies, c, c.material.friction * c.impulse);
+        count += 1;
+    }
+    count
+}
+
+/// Stage 6: every contact still overlapping after integration is pushed apart (positional
+/// correction split by inverse mass) and loses its approaching normal velocity (fully inelastic),
+/// then Coulomb friction acts with the normal impulse that took. Returns the corrections made.
+pub(crate) fn solve_resting(
+    contacts: &mut [Contact],
+    bodies: &mut [Body],
+    statics: &[StaticCollider],
+    iterations: u32,
+    h: f32,
+) -> u64 {
+    let mut count = 0;
+    for pass in 0..iterations {
+        for c in contacts.iter_mut() {
+            if !evaluate(c, bodies, statics, false, 0.0) || c.depth <= 0.0 {
+                continue;
+            }
+            let (v, w) = relative(bodies, c);
+            if w <= 0.0 {
+                continue;
+            }
+            let shift = c.normal * (c.depth / w);
+            apply(bodies, c.a, shift, true);
+            apply(bodies, c.b, -shift, true);
+            let vn = v.dot(c.normal);
+            let jn = if vn < 0.0 { -vn / w } else { 0.0 };
+            apply(bodies, c.a, c.normal * jn, false);
+            apply(bodies, c.b, c.normal * -jn, false);
+            if pass == 0 {
+                positional_friction(bodies, c, c.depth, w);
+                // The positional push acts like an impulse of depth / (h w) for friction's bound.
+                friction(bodies, c, c.material.friction * (jn + c.depth / (h * w)));
+            }
+            count += 1;
+        }
+    }
+    count
+}

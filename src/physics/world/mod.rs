@@ -1,0 +1,396 @@
+//! The world step: dynamic bodies (soft bodies, cloth, balls, the player's capsule), static
+//! colliders (planes, heightfield terrain, triangle meshes), contacts with restitution and Coulomb
+//! friction, resting contact, and sleeping.
+//!
+//! Bodies are created from plain-data `*Desc`s and named by [`BodyHandle`]s; static colliders by
+//! [`ColliderHandle`]s. [`World::step`] follows the loop the seed write-up proposes (see there).
+
+mod ball;
+mod body;
+mod contact;
+mod desc;
+mod geometry;
+mod narrow;
+mod statics;
+
+pub use desc::{
+    CapsuleDesc, DeformableDesc, DeformableKind, HeightfieldDesc, Material, PlaneDesc, SphereDesc,
+    StepStats, TriMeshDesc, WorldConfig, WorldError,
+};
+pub use geometry::{closest_on_segment, closest_on_triangle};
+pub use statics::{Heightfield, SurfaceHit};
+
+use glam::Vec3;
+
+use body::{Ball, Body, Capsule, Deformable, Shape};
+use contact::Contact;
+use statics::{Static, StaticCollider, TriMesh};
+
+use crate::physics::quadtree::Quadtree;
+use crate::physics::{SpringMesh, StepConfig, Stepper};
+
+/// Typed handle of a dynamic body in one [`World`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct BodyHandle(u32);
+
+impl BodyHandle {
+    /// The body's dense index (creation order).
+    pub fn index(self) -> u32 {
+        self.0
+    }
+}
+
+/// Typed handle of a static collider in one [`World`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct ColliderHandle(u32);
+
+/// Dynamic bodies, static colliders, the broad phase and every scratch buffer the step reuses.
+///
+/// ```
+/// use glam::Vec3;
+/// use wobble::physics::world::{Material, PlaneDesc, SphereDesc, World, WorldConfig};
+/// let mut world = World::new(WorldConfig::default())?;
+/// world.add_plane(&PlaneDesc { normal: Vec3::Y, offset: 0.0, material: Material::DEFAULT })?;
+/// let ball = world.add_sphere(&SphereDesc {
+///     position: Vec3::new(0.0, 1.0, 0.0),
+///     velocity: Vec3::ZERO,
+///     radius: 0.1,
+///     mass: 0.5,
+///     material: Material::DEFAULT,
+/// })?;
+/// for _ in 0..120 {
+///     world.step(1.0 / 60.0)?;
+/// }
+/// let (centre, _) = world.position_velocity(ball)?;
+/// assert!((centre.y - 0.1).abs() < 1e-3);
+/// assert!(world.is_asleep(ball)?);
+/// # Ok::<(), wobble::physics::world::WorldError>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct World {
+    config: WorldConfig,
+    bodies: Vec<Body>,
+    statics: Vec<StaticCollider>,
+    tree: Quadtree,
+    contacts: Vec<Contact>,
+    pairs: Vec<(u32, u32)>,
+    found: Vec<u32>,
+    awake: Vec<u32>,
+    stats: StepStats,
+}
+
+impl World {
+    /// An empty world.
+    pub fn new(config: WorldConfig) -> Result<Self, WorldError> {
+        validate(&config)?;
+        Ok(Self {
+            config,
+            bodies: Vec::new(),
+            statics: Vec::new(),
+            tree: Quadtree::new(&config.quadtree)?,
+            contacts: Vec::new(),
+            pairs: Vec::new(),
+            found: Vec::new(),
+            awake: Vec::new(),
+            stats: StepStats::default(),
+        })
+    }
+
+    /// The configuration in use.
+    pub fn config(&self) -> &WorldConfig {
+        &self.config
+    }
+
+    /// Replaces the configuration (a parameter change wakes every body). The quadtree keeps the
+    /// bounds it was built with.
+    pub fn set_config(&mut self, config: WorldConfig) -> Result<(), WorldError> {
+        validate(&config)?;
+        self.config = WorldConfig {
+            quadtree: self.config.quadtree,
+            ..config
+        };
+        for b in &mut self.bodies {
+            b.asleep = false;
+            b.calm = 0.0;
+        }
+        Ok(())
+    }
+
+    fn stepper_config(&self, h: f32) -> StepConfig {
+        StepConfig {
+            dt: h,
+            substeps: 1,
+            ..self.config.step
+        }
+    }
+
+    fn insert(&mut self, shape: Shape, material: Material) -> Result<BodyHandle, WorldError> {
+        material.validate()?;
+        let index = u32::try_from(self.bodies.len()).map_err(|_| WorldError::InvalidDesc {
+            what: "too many bodies",
+        })?;
+        let mut body = Body {
+            shape,
+            material,
+            proxy: self.tree.insert(Vec3::ZERO, 0.0, index)?,
+            centre: Vec3::ZERO,
+            radius: 0.0,
+            asleep: false,
+            calm: 0.0,
+        };
+        body.predict(Vec3::ZERO, 0.0, self.config.contact_margin);
+        self.tree
+            .move_object(body.proxy, body.centre, body.radius)?;
+        self.bodies.push(body);
+        Ok(BodyHandle(index))
+    }
+
+    /// Adds a soft body or cloth.
+    pub fn add_deformable(&mut self, desc: DeformableDesc) -> Result<BodyHandle, WorldError> {
+        desc.mesh.validate()?;
+        let n = desc.mesh.particles.len();
+        if n == 0 || desc.triangles.iter().flatten().any(|&i| i as usize >= n) {
+            return Err(WorldError::InvalidDesc {
+                what: "deformable needs particles and in-range triangle indices",
+            });
+        }
+        if !(desc.thickness.is_finite() && desc.thickness > 0.0) {
+            return Err(WorldError::invalid("thickness", desc.thickness, "> 0"));
+        }
+        let stepper = Stepper::new(self.stepper_config(self.config.step.substep_dt()))?;
+        let x = &desc.mesh.particles.pos;
+        let shortest = desc
+            .triangles
+            .iter()
+            .flat_map(|&[a, b, c]| [(a, b), (b, c), (c, a)])
+            .map(|(a, b)| (x[a as usize] - x[b as usize]).length())
+            .fold(f32::MAX, f32::min);
+        let feature_spacing = (0.5 * shortest).max(desc.thickness);
+        let shape = Shape::Deformable(Box::new(Deformable {
+            pred: desc.mesh.particles.pos.clone(),
+            start: desc.mesh.particles.pos.clone(),
+            feature_spacing,
+            mesh: desc.mesh,
+            triangles: desc.triangles,
+            thickness: desc.thickness,
+            kind: desc.kind,
+            stepper,
+        }));
+        self.insert(shape, desc.material)
+    }
+
+    /// Adds a ball.
+    pub fn add_sphere(&mut self, d: &SphereDesc) -> Result<BodyHandle, WorldError> {
+        if !(d.radius.is_finite() && d.radius > 0.0 && d.mass.is_finite() && d.mass > 0.0) {
+            return Err(WorldError::InvalidDesc {
+                what: "sphere radius and mass must be finite and > 0",
+            });
+        }
+        let ball = Ball {
+            pos: d.position,
+            vel: d.velocity,
+            pred: d.position,
+            start: d.position,
+            radius: d.radius,
+            inv_mass: 1.0 / d.mass,
+        };
+        self.insert(Shape::Ball(ball), d.material)
+    }
+
+    /// Adds the player's kinematic capsule.
+    pub fn add_capsule(&mut self, d: &CapsuleDesc) -> Result<BodyHandle, WorldError> {
+        if !(d.radius.is_finite() && d.radius > 0.0 && d.half_height >= 0.0) {
+            return Err(WorldError::InvalidDesc {
+                what: "capsule radius must be > 0 and half height >= 0",
+            });
+        }
+        let cap = Capsule {
+            pos: d.position,
+            vel: d.velocity,
+            pred: d.position,
+            start: d.position,
+            half_height: d.half_height,
+            radius: d.radius,
+        };
+        self.insert(Shape::Capsule(cap), d.material)
+    }
+
+    fn add_static(&mut self, s: StaticCollider) -> ColliderHandle {
+        self.statics.push(s);
+        ColliderHandle(self.statics.len() as u32 - 1)
+    }
+
+    /// Adds an infinite static plane.
+    pub fn add_plane(&mut self, d: &PlaneDesc) -> Result<ColliderHandle, WorldError> {
+        Ok(self.add_static(StaticCollider::plane(d)?))
+    }
+
+    /// Adds heightfield terrain.
+    pub fn add_heightfield(&mut self, d: &HeightfieldDesc) -> Result<ColliderHandle, WorldError> {
+        let shape = Static::Heightfield(Heightfield::new(d)?);
+        Ok(self.add_static(StaticCollider {
+            shape,
+            material: d.material,
+        }))
+    }
+
+    /// Adds a static triangle mesh.
+    pub fn add_trimesh(&mut self, d: &TriMeshDesc) -> Result<ColliderHandle, WorldError> {
+        let shape = Static::Mesh(TriMesh::new(d)?);
+        Ok(self.add_static(StaticCollider {
+            shape,
+            material: d.material,
+        }))
+    }
+
+    /// The heightfield behind a collider handle, for height and normal queries.
+    pub fn heightfield(&self, h: ColliderHandle) -> Option<&Heightfield> {
+        match &self.statics.get(h.0 as usize)?.shape {
+            Static::Heightfield(t) => Some(t),
+            _ => None,
+        }
+    }
+
+    fn body(&self, h: BodyHandle) -> Result<&Body, WorldError> {
+        self.bodies
+            .get(h.0 as usize)
+            .ok_or(WorldError::UnknownBody { index: h.0 })
+    }
+
+    fn body_mut(&mut self, h: BodyHandle) -> Result<&mut Body, WorldError> {
+        self.bodies
+            .get_mut(h.0 as usize)
+            .ok_or(WorldError::UnknownBody { index: h.0 })
+    }
+
+    /// Number of dynamic bodies.
+    pub fn body_count(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// Handles of every body, in creation order.
+    pub fn bodies(&self) -> impl Iterator<Item = BodyHandle> + '_ {
+        (0..self.bodies.len() as u32).map(BodyHandle)
+    }
+
+    /// The spring mesh of a soft body or cloth (for drawing and measuring).
+    pub fn mesh(&self, h: BodyHandle) -> Result<&SpringMesh, WorldError> {
+        match &self.body(h)?.shape {
+            Shape::Deformable(d) => Ok(&d.mesh),
+            _ => Err(WorldError::WrongBodyKind {
+                expected: "a soft body or cloth",
+            }),
+        }
+    }
+
+    /// The spring mesh of a soft body or cloth, for changing it (tuning spring kinds, dragging
+    /// particles); the body is woken, since a parameter change may set it moving.
+    pub fn mesh_mut(&mut self, h: BodyHandle) -> Result<&mut SpringMesh, WorldError> {
+        let b = self.body_mut(h)?;
+        (b.asleep, b.calm) = (false, 0.0);
+        match &mut b.shape {
+            Shape::Deformable(d) => Ok(&mut d.mesh),
+            _ => Err(WorldError::WrongBodyKind {
+                expected: "a soft body or cloth",
+            }),
+        }
+    }
+
+    /// The surface triangles of a soft body or cloth.
+    pub fn triangles(&self, h: BodyHandle) -> Result<&[[u32; 3]], WorldError> {
+        match &self.body(h)?.shape {
+            Shape::Deformable(d) => Ok(&d.triangles),
+            _ => Err(WorldError::WrongBodyKind {
+                expected: "a soft body or cloth",
+            }),
+        }
+    }
+
+    /// Centre and velocity of a ball or capsule.
+    pub fn position_velocity(&self, h: BodyHandle) -> Result<(Vec3, Vec3), WorldError> {
+        match &self.body(h)?.shape {
+            Shape::Ball(b) => Ok((b.pos, b.vel)),
+            Shape::Capsule(c) => Ok((c.pos, c.vel)),
+            Shape::Deformable(_) => Err(WorldError::WrongBodyKind {
+                expected: "a ball or capsule",
+            }),
+        }
+    }
+
+    /// Moves the player's capsule; it sweeps along `velocity` during the next step.
+    pub fn set_capsule(
+        &mut self,
+        h: BodyHandle,
+        position: Vec3,
+        velocity: Vec3,
+    ) -> Result<(), WorldError> {
+        match &mut self.body_mut(h)?.shape {
+            Shape::Capsule(c) => {
+                (c.pos, c.vel) = (position, velocity);
+                Ok(())
+            }
+            _ => Err(WorldError::WrongBodyKind {
+                expected: "the capsule",
+            }),
+        }
+    }
+
+    /// Changes a body's material (wakes it).
+    pub fn set_material(&mut self, h: BodyHandle, material: Material) -> Result<(), WorldError> {
+        material.validate()?;
+        let b = self.body_mut(h)?;
+        b.material = material;
+        (b.asleep, b.calm) = (false, 0.0);
+        Ok(())
+    }
+
+    /// Wakes a body.
+    pub fn wake(&mut self, h: BodyHandle) -> Result<(), WorldError> {
+        let b = self.body_mut(h)?;
+        (b.asleep, b.calm) = (false, 0.0);
+        Ok(())
+    }
+
+    /// Puts a body to sleep now (a level can start at rest); it stops until woken.
+    pub fn put_to_sleep(&mut self, h: BodyHandle) -> Result<(), WorldError> {
+        let b = self.body_mut(h)?;
+        if !matches!(b.shape, Shape::Capsule(_)) {
+            b.asleep = true;
+            b.freeze();
+        }
+        Ok(())
+    }
+
+    /// Whether a body sleeps.
+    pub fn is_asleep(&self, h: BodyHandle) -> Result<bool, WorldError> {
+        Ok(self.body(h)?.asleep)
+    }
+
+    /// What the last step did.
+    pub fn stats(&self) -> &StepStats {
+        &self.stats
+    }
+}
+
+/// Rejects configurations the step cannot run with.
+fn validate(config: &WorldConfig) -> Result<(), WorldError> {
+    config.step.validate()?;
+    if config.collision_iterations == 0 || config.resting_iterations == 0 {
+        return Err(WorldError::InvalidDesc {
+            what: "collision and resting iterations must be >= 1",
+        });
+    }
+    for (name, v) in [
+        ("resting_speed", config.resting_speed),
+        ("contact_margin", config.contact_margin),
+        ("sleep_speed", config.sleep_speed),
+        ("sleep_time", config.sleep_time.unwrap_or(0.0)),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(WorldError::invalid(name, v, "finite and >= 0"));
+        }
+    }
+    Ok(())
+}
+
+mod step;

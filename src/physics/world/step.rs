@@ -1,0 +1,211 @@
+//! [`World::step`] and its stages.
+
+use super::body::Shape;
+use super::contact::{solve_colliding, solve_resting};
+use super::desc::{StepStats, WorldError};
+use super::{ball, narrow, World};
+
+impl World {
+    /// Advances the world by `dt` seconds in `config.step.substeps` substeps. Each substep:
+    ///
+    /// 1. **Forces**: gravity and drag are taken from the state at the start of the substep (the
+    ///    springs' forces are evaluated from that same state by the integrator in stage 5).
+    /// 2. **Predict**: every awake body's positions are predicted for the end of the substep, and
+    ///    its bounding sphere, swept from start to prediction, is moved in the loose quadtree.
+    /// 3. **Find colliding pairs**: the quadtree reports overlapping bounding spheres (only awake
+    ///    bodies query, so sleepers cost nothing); the narrow phase turns them, and every body
+    ///    against the static colliders, into contacts at the predicted positions (faces, edges and
+    ///    vertices of triangles).
+    /// 4. **Colliding contacts**: contacts approaching faster than `resting_speed` get impulses,
+    ///    iterated, that separate them at `restitution` times their start-of-substep speed, with
+    ///    Coulomb friction.
+    /// 5. **Integrate**: soft bodies and cloth with the configured integrator (one substep), balls
+    ///    ballistically in sub-moves against the static colliders, the capsule along its velocity.
+    /// 6. **Resting contacts**: whatever still overlaps is pushed apart (positional correction)
+    ///    with a fully inelastic impulse and Coulomb friction.
+    ///
+    /// After the substeps, bodies that stayed calm long enough fall asleep. Nothing allocates once
+    /// the scratch buffers have grown to the scene's needs.
+    pub fn step(&mut self, dt: f32) -> Result<(), WorldError> {
+        if !(dt.is_finite() && dt > 0.0 && dt <= 1.0) {
+            return Err(WorldError::invalid("dt", dt, "finite, > 0 and <= 1 second"));
+        }
+        let substeps = self.config.step.substeps;
+        let h = dt / substeps as f32;
+        self.stats = StepStats {
+            substeps,
+            ..StepStats::default()
+        };
+        for b in &self.bodies {
+            if b.asleep {
+                self.stats.bodies_asleep += 1;
+            } else {
+                self.stats.bodies_awake += 1;
+            }
+        }
+        for _ in 0..substeps {
+            self.predict(h)?; // 1, 2
+            self.find_contacts(h)?; // 3
+            self.resolve_colliding(); // 4
+            self.integrate(h)?; // 5
+            self.resolve_resting(h); // 6
+        }
+        self.update_sleep(dt);
+        Ok(())
+    }
+
+    /// Stage 4.
+    fn resolve_colliding(&mut self) {
+        self.stats.colliding += solve_colliding(
+            &mut self.contacts,
+            &mut self.bodies,
+            self.config.collision_iterations,
+            self.config.resting_speed,
+        );
+    }
+
+    /// Stage 6.
+    fn resolve_resting(&mut self, h: f32) {
+        self.stats.resting += solve_resting(
+            &mut self.contacts,
+            &mut self.bodies,
+            &self.statics,
+            self.config.resting_iterations,
+            h,
+        );
+    }
+
+    /// Stages 1 and 2 for every awake body.
+    fn predict(&mut self, h: f32) -> Result<(), WorldError> {
+        let env = self.config.step.environment;
+        let margin = self.config.contact_margin;
+        self.awake.clear();
+        for (i, b) in self.bodies.iter_mut().enumerate() {
+            if b.asleep {
+                self.stats.particles_skipped += b.particle_count() as u64;
+                continue;
+            }
+            b.predict(env.gravity, h, margin);
+            self.tree.move_object(b.proxy, b.centre, b.radius)?;
+            self.awake.push(i as u32);
+        }
+        Ok(())
+    }
+
+    /// Stage 3: broad phase from the awake bodies, then the narrow phase.
+    fn find_contacts(&mut self, h: f32) -> Result<(), WorldError> {
+        self.pairs.clear();
+        self.contacts.clear();
+        let wake2 = 4.0 * self.config.sleep_speed * self.config.sleep_speed;
+        let mut k = 0;
+        // Index loop: waking a sleeper appends it to `awake`, and it then queries too.
+        while k < self.awake.len() {
+            let i = self.awake[k];
+            k += 1;
+            let (centre, radius) = (
+                self.bodies[i as usize].centre,
+                self.bodies[i as usize].radius,
+            );
+            self.found.clear();
+            self.tree.query_sphere(centre, radius, &mut self.found);
+            for f in 0..self.found.len() {
+                let j = self.found[f];
+                let other = &self.bodies[j as usize];
+                if j == i || (!other.asleep && j < i) {
+                    continue;
+                }
+                let reach = radius + other.radius;
+                if (other.centre - centre).length_squared() > reach * reach {
+                    continue;
+                }
+                if other.asleep {
+                    // Only something moving wakes a sleeper; a calm neighbour leans on it.
+                    if self.bodies[i as usize].mean_speed2() <= wake2 {
+                        self.pairs.push((i.min(j), i.max(j)));
+                        continue;
+                    }
+                    let env = self.config.step.environment;
+                    let b = &mut self.bodies[j as usize];
+                    (b.asleep, b.calm) = (false, 0.0);
+                    b.predict(env.gravity, h, self.config.contact_margin);
+                    self.tree.move_object(b.proxy, b.centre, b.radius)?;
+                    self.awake.push(j);
+                    self.stats.woken += 1;
+                }
+                self.pairs.push((i.min(j), i.max(j)));
+            }
+        }
+        self.pairs.sort_unstable();
+        self.pairs.dedup();
+        self.stats.broad_pairs += self.pairs.len() as u64;
+        let margin = self.config.contact_margin;
+        for &i in &self.awake {
+            narrow::body_vs_statics(&mut self.contacts, &self.bodies, &self.statics, i, margin);
+        }
+        for &pair in &self.pairs {
+            narrow::pair(
+                &mut self.contacts,
+                &self.bodies,
+                &self.statics,
+                pair,
+                margin,
+                &mut self.stats,
+            );
+        }
+        self.stats.contacts += self.contacts.len() as u64;
+        Ok(())
+    }
+
+    /// Stage 5 for every awake body.
+    fn integrate(&mut self, h: f32) -> Result<(), WorldError> {
+        let config = self.stepper_config(h);
+        let gravity = self.config.step.environment.gravity;
+        for &i in &self.awake {
+            let b = &mut self.bodies[i as usize];
+            match &mut b.shape {
+                Shape::Deformable(d) => {
+                    if d.stepper.config().dt != h {
+                        d.stepper.set_config(config)?;
+                    }
+                    d.stepper.step(&mut d.mesh)?;
+                    self.stats.particles_integrated += d.mesh.particles.len() as u64;
+                }
+                Shape::Ball(s) => {
+                    ball::advance(
+                        s,
+                        b.material,
+                        &self.statics,
+                        gravity,
+                        h,
+                        self.config.resting_speed,
+                    );
+                    self.stats.particles_integrated += 1;
+                }
+                Shape::Capsule(c) => c.pos = c.pred,
+            }
+        }
+        Ok(())
+    }
+
+    /// Bodies calm for `sleep_time` fall asleep; the capsule never does.
+    fn update_sleep(&mut self, dt: f32) {
+        let Some(sleep_time) = self.config.sleep_time else {
+            return;
+        };
+        let calm2 = self.config.sleep_speed * self.config.sleep_speed;
+        for b in &mut self.bodies {
+            if b.asleep || matches!(b.shape, Shape::Capsule(_)) {
+                continue;
+            }
+            if b.mean_speed2() < calm2 {
+                b.calm += dt;
+                if b.calm >= sleep_time {
+                    b.asleep = true;
+                    b.freeze();
+                }
+            } else {
+                b.calm = 0.0;
+            }
+        }
+    }
+}
