@@ -148,7 +148,11 @@ fn parameter_change_wakes_a_sleeping_body() {
     world.set_material(cubes[0], soft).expect("material");
     let kind = wobble::physics::SpringKind(0);
     let params = wobble::physics::SpringKindParams::new(3000.0, 4.0);
-    world.mesh_mut(cubes[1]).expect("mesh").set_kind(kind, params).expect("kind");
+    world
+        .mesh_mut(cubes[1])
+        .expect("mesh")
+        .set_kind(kind, params)
+        .expect("kind");
     assert!(!world.is_asleep(cubes[0]).expect("body"));
     assert!(!world.is_asleep(cubes[1]).expect("body"));
     assert!(world.is_asleep(cubes[2]).expect("body"));
