@@ -144,6 +144,14 @@ impl App {
     }
 }
 
+/// The game's state hash after `steps` fixed steps of `scene` (a built-in name or a file), as hex.
+pub fn scene_hash(scene: &str, steps: u32) -> Result<String, String> {
+    let scene = crate::scene::load_scene(scene).map_err(|e| e.to_string())?;
+    let mut app = App::new(scene, LoopConfig::default()).map_err(|e| e.to_string())?;
+    app.step(steps);
+    Ok(format!("{:016x}", app.game().state_hash()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -197,6 +205,6 @@ mod tests {
             by_frames.frame(0.004 + 0.003 * f64::from(i % 5), &InputState::default());
         }
         stepped.step(by_frames.steps() as u32);
-        assert_eq!(by_frames.game().balls, stepped.game().balls);
+        assert_eq!(by_frames.game().state_hash(), stepped.game().state_hash());
     }
 }

@@ -105,3 +105,10 @@ fn normal_modes_face_sphere_approximation_and_smooth() {
     // with the sphere approximation, a ball with face normals, a ball with smooth CPU normals.
     check("normals", "normals", 0, (400, 160), STRICT);
 }
+
+#[test]
+fn level_terrain_walls_and_bodies_resting_on_them() {
+    // Two seconds in: jellies and cloth have landed on the heightfield terrain, the stack rests
+    // against the back wall, the flag hangs between its posts; terrain receives their shadows.
+    check("level-240", "level", 240, (400, 240), STRICT);
+}

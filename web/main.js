@@ -1,6 +1,6 @@
 // Embedding API: `mount(canvas, { scene, steps })` starts Wobble in any canvas and returns a
 // small read-only handle. The canvas follows its CSS size times devicePixelRatio.
-import init, { physicsHash, startWobble } from '../pkg/wobble.js';
+import init, { physicsHash, sceneHash, startWobble } from '../pkg/wobble.js';
 
 const NO_WEBGPU = 'Wobble needs WebGPU, and this browser does not offer it.\n' +
   'Try a current Chrome, Edge or Firefox, or enable WebGPU in the browser settings.';
@@ -47,6 +47,8 @@ export async function mount(canvas, { scene = 'basic', steps } = {}) {
     stats: () => ({ ...app.stats(), loadMs, firstFrameMs }),
     /** Hash of the physics state after `steps` steps of the determinism scenario. */
     physicsHash: (steps) => physicsHash(steps),
+    /** Hash of a built-in scene's game state (collision world included) after `steps` steps. */
+    sceneHash: (name, steps) => sceneHash(name, steps),
     /** Stops the animation loop. */
     stop: () => { running = false; },
   });

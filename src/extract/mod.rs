@@ -6,7 +6,7 @@ mod gpu;
 pub use gpu::{GpuGlobals, GpuInstance, GpuLight, LIGHT_UNIFORM_STRIDE};
 
 use crate::game::Game;
-use crate::scene::NormalMode;
+use crate::scene::{NormalMode, TerrainGrid};
 use glam::{Mat4, Quat, Vec3, Vec4};
 use std::ops::Range;
 use std::sync::Arc;
@@ -103,6 +103,19 @@ pub struct ExtractedFrame {
     pub deformables: Vec<ExtractedDeformable>,
     /// Positions of every deforming body, one after another (see `ExtractedDeformable::positions`).
     pub deform_positions: Vec<Vec3>,
+    /// The terrain, when the scene has one (it replaces the ground plane).
+    pub terrain: Option<ExtractedTerrain>,
+}
+
+/// Heightfield terrain: static, so the renderer builds its mesh once per grid it is given.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExtractedTerrain {
+    /// The height samples (the same `Arc` every frame: the renderer rebuilds only on a new one).
+    pub grid: Arc<TerrainGrid>,
+    /// Linear albedo.
+    pub albedo: Vec3,
+    /// World-space checker tile size (0 = plain).
+    pub checker_tile: f32,
 }
 
 /// A deforming body (jelly, cloth): its current particle positions and how to draw them.
@@ -141,6 +154,7 @@ impl Default for ExtractedFrame {
             instances: Vec::new(),
             deformables: Vec::new(),
             deform_positions: Vec::new(),
+            terrain: None,
         }
     }
 }
@@ -188,14 +202,21 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
         }));
     out.instances.clear();
     let g = &scene.ground;
-    out.instances.push(ExtractedInstance {
-        mesh: MeshKind::Plane,
-        world_from_local: Mat4::from_scale(Vec3::new(g.half_size, 1.0, g.half_size)),
+    out.terrain = game.terrain.as_ref().map(|grid| ExtractedTerrain {
+        grid: Arc::clone(grid),
         albedo: srgb_to_linear(g.color),
         checker_tile: g.tile,
-        specular: 0.05,
-        casts_shadow: false,
     });
+    if out.terrain.is_none() {
+        out.instances.push(ExtractedInstance {
+            mesh: MeshKind::Plane,
+            world_from_local: Mat4::from_scale(Vec3::new(g.half_size, 1.0, g.half_size)),
+            albedo: srgb_to_linear(g.color),
+            checker_tile: g.tile,
+            specular: 0.05,
+            casts_shadow: false,
+        });
+    }
     for b in &scene.boxes {
         out.instances.push(ExtractedInstance {
             mesh: MeshKind::Cube,
@@ -210,15 +231,12 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
             casts_shadow: b.casts_shadow,
         });
     }
-    let balls = &game.balls;
     let static_spheres = scene.spheres.iter().filter(|s| s.velocity.is_none());
     let static_iter = static_spheres.map(|s| (Vec3::from_array(s.centre), s.radius, s));
-    let ball_iter = balls
-        .pos
-        .iter()
-        .zip(&balls.radius)
-        .zip(&balls.scene_index)
-        .map(|((p, r), i)| (*p, *r, &scene.spheres[*i]));
+    let ball_iter = game.balls.iter().filter_map(|b| {
+        let (centre, _) = game.world.position_velocity(b.handle).ok()?;
+        Some((centre, b.radius, scene.spheres.get(b.scene_index)?))
+    });
     for (centre, radius, desc) in static_iter.chain(ball_iter) {
         out.instances.push(ExtractedInstance {
             mesh: MeshKind::Sphere,
@@ -240,9 +258,12 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
 fn extract_deformables(game: &Game, out: &mut ExtractedFrame) {
     out.deformables.clear();
     out.deform_positions.clear();
-    for (key, body) in game.bodies.list.iter().enumerate() {
+    for (key, body) in game.bodies.iter().enumerate() {
+        let Ok(mesh) = game.world.mesh(body.handle) else {
+            continue;
+        };
         let start = out.deform_positions.len();
-        let pos = &body.mesh.particles.pos;
+        let pos = &mesh.particles.pos;
         out.deform_positions
             .extend_from_slice(&pos[..body.surface_particles.min(pos.len())]);
         let centre = body

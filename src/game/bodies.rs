@@ -1,21 +1,31 @@
-//! The scene's deforming bodies (jellies and cloth) as spring meshes, stepped by the physics
-//! core. Contacts here are the interim ones of [`super::contacts`] until the collision world
-//! (issue 4) takes over.
+//! The scene's deforming bodies (jellies and cloth): spring meshes handed to the collision world,
+//! plus what drawing them needs.
 
-use super::contacts::StaticColliders;
-use crate::physics::{
-    build_cloth, build_soft_body, ClothDesc, PhysicsError, SoftBodyDesc, SpringKindParams,
-    SpringMesh, StepConfig, Stepper,
+use crate::physics::world::{
+    BodyHandle, DeformableDesc, DeformableKind, Material, World, WorldError,
 };
-use crate::scene::{shapes, JellyShape, NormalMode, SceneDesc};
+use crate::physics::{build_cloth, build_soft_body, ClothDesc, SoftBodyDesc, SpringKindParams};
+use crate::scene::{shapes, ClothSheetDesc, JellyDesc, JellyShape, NormalMode, SceneDesc};
 use glam::Vec3;
 use std::sync::Arc;
 
-/// One deforming body.
+/// Jelly against anything: a little bounce, good grip.
+const JELLY: Material = Material {
+    restitution: 0.15,
+    friction: 0.6,
+};
+
+/// Cloth: no bounce, clings.
+const CLOTH: Material = Material {
+    restitution: 0.0,
+    friction: 0.8,
+};
+
+/// One deforming body: its handle in the world and how to draw it.
 #[derive(Clone, Debug)]
 pub struct Deformable {
-    /// Particles and springs.
-    pub mesh: SpringMesh,
+    /// The body in [`crate::game::Game::world`].
+    pub handle: BodyHandle,
     /// Surface triangles in particle indices (shared with the renderer, never copied per frame).
     pub triangles: Arc<[[u32; 3]]>,
     /// Particles that carry the surface (the soft body's centre particle comes after them).
@@ -30,17 +40,15 @@ pub struct Deformable {
     pub color: [f32; 3],
     /// How its normals are made.
     pub normals: NormalMode,
-    /// Particle radius for contacts, metres.
-    pub thickness: f32,
 }
 
-/// Why a scene's bodies could not be built.
+/// Why a scene's bodies or colliders could not be built.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BodyError {
-    /// Which body, e.g. `jellies[1]`.
+    /// Which part of the scene, e.g. `jellies[1]`.
     pub body: String,
-    /// What the physics builder said.
-    pub error: PhysicsError,
+    /// What the physics said.
+    pub error: WorldError,
 }
 
 impl std::fmt::Display for BodyError {
@@ -51,22 +59,13 @@ impl std::fmt::Display for BodyError {
 
 impl std::error::Error for BodyError {}
 
-/// All deforming bodies of a scene and the stepper that moves them.
-#[derive(Clone, Debug)]
-pub struct Bodies {
-    /// The bodies, in scene order (jellies, then cloths).
-    pub list: Vec<Deformable>,
-    stepper: Stepper,
-    colliders: StaticColliders,
-}
-
-fn jelly(desc: &crate::scene::JellyDesc) -> Result<Deformable, PhysicsError> {
+fn jelly(world: &mut World, desc: &JellyDesc) -> Result<Deformable, WorldError> {
     let shape = match desc.shape {
         JellyShape::Cube => shapes::cube_grid(3),
         JellyShape::Ball => shapes::icosphere(2),
     };
     let k = desc.stiffness;
-    let body = build_soft_body(
+    let mut body = build_soft_body(
         &shape.positions,
         &shape.indices,
         &SoftBodyDesc {
@@ -80,25 +79,26 @@ fn jelly(desc: &crate::scene::JellyDesc) -> Result<Deformable, PhysicsError> {
             ..SoftBodyDesc::default()
         },
     )?;
-    let mut mesh = body.mesh;
-    for v in mesh.particles.vel.iter_mut() {
-        *v = Vec3::from_array(desc.velocity);
-    }
-    let surface_particles = body.centre.0 as usize;
+    body.mesh
+        .particles
+        .vel
+        .fill(Vec3::from_array(desc.velocity));
+    let centre = body.centre.0 as usize;
+    let triangles: Arc<[[u32; 3]]> = body.triangles.clone().into();
+    let handle = world.add_deformable(DeformableDesc::soft(body, 0.02, JELLY))?;
     Ok(Deformable {
-        mesh,
-        triangles: body.triangles.into(),
-        surface_particles,
+        handle,
+        triangles,
+        surface_particles: centre,
         two_sided: false,
         grid: None,
-        centre: Some(body.centre.0 as usize),
+        centre: Some(centre),
         color: desc.color,
         normals: desc.normals,
-        thickness: 0.02,
     })
 }
 
-fn cloth(desc: &crate::scene::ClothSheetDesc) -> Result<Deformable, PhysicsError> {
+fn cloth(world: &mut World, desc: &ClothSheetDesc) -> Result<Deformable, WorldError> {
     let [w, h] = desc.resolution;
     let cloth = build_cloth(&ClothDesc {
         width: w,
@@ -113,6 +113,7 @@ fn cloth(desc: &crate::scene::ClothSheetDesc) -> Result<Deformable, PhysicsError
         bend: SpringKindParams::new(4.0, 0.01),
         pinned: desc.pinned.iter().map(|p| (p[0], p[1])).collect(),
     })?;
+    // Wound so their normals follow u x v, the grid normals' orientation.
     let mut triangles = Vec::with_capacity(((w - 1) * (h - 1) * 2) as usize);
     for j in 0..h - 1 {
         for i in 0..w - 1 {
@@ -121,60 +122,40 @@ fn cloth(desc: &crate::scene::ClothSheetDesc) -> Result<Deformable, PhysicsError
             triangles.push([k, k + w + 1, k + w]);
         }
     }
-    // Wind the triangles so their normals follow u x v (the grid normals' orientation).
-    Ok(Deformable {
-        surface_particles: (w * h) as usize,
+    let shared: Arc<[[u32; 3]]> = triangles.clone().into();
+    let handle = world.add_deformable(DeformableDesc {
         mesh: cloth.mesh,
-        triangles: triangles.into(),
+        triangles,
+        thickness: 0.015,
+        material: CLOTH,
+        kind: DeformableKind::Cloth,
+    })?;
+    Ok(Deformable {
+        handle,
+        surface_particles: (w * h) as usize,
+        triangles: shared,
         two_sided: true,
         grid: Some((w as usize, h as usize)),
         centre: None,
         color: desc.color,
         normals: desc.normals,
-        thickness: 0.015,
     })
 }
 
-impl Bodies {
-    /// Builds every jelly and cloth of `scene`.
-    pub fn from_scene(scene: &SceneDesc) -> Result<Self, BodyError> {
-        let mut list = Vec::with_capacity(scene.jellies.len() + scene.cloths.len());
-        for (i, j) in scene.jellies.iter().enumerate() {
-            list.push(jelly(j).map_err(|error| BodyError {
-                body: format!("jellies[{i}]"),
-                error,
-            })?);
-        }
-        for (i, c) in scene.cloths.iter().enumerate() {
-            list.push(cloth(c).map_err(|error| BodyError {
-                body: format!("cloths[{i}]"),
-                error,
-            })?);
-        }
-        let mut config = StepConfig::game_default();
-        // The lab's default substep (1/60 s over 8) at the scene's fixed step.
-        config.dt = scene.world.fixed_dt;
-        config.substeps = ((scene.world.fixed_dt / (1.0 / 480.0)).round() as u32).max(1);
-        config.environment.gravity = Vec3::from_array(scene.world.gravity);
-        config.environment.air_drag = 0.05;
-        let stepper = Stepper::new(config).map_err(|error| BodyError {
-            body: "world".into(),
+/// Adds every jelly and cloth of `scene` to `world`, in scene order (jellies, then cloths).
+pub fn add_bodies(world: &mut World, scene: &SceneDesc) -> Result<Vec<Deformable>, BodyError> {
+    let mut list = Vec::with_capacity(scene.jellies.len() + scene.cloths.len());
+    for (i, j) in scene.jellies.iter().enumerate() {
+        list.push(jelly(world, j).map_err(|error| BodyError {
+            body: format!("jellies[{i}]"),
             error,
-        })?;
-        Ok(Self {
-            list,
-            stepper,
-            colliders: StaticColliders::from_scene(scene),
-        })
+        })?);
     }
-
-    /// One fixed step: springs and gravity, then contacts with the ground and static props.
-    pub fn step(&mut self) -> Result<(), PhysicsError> {
-        for body in &mut self.list {
-            self.stepper.step(&mut body.mesh)?;
-            self.colliders
-                .resolve(&mut body.mesh.particles, body.thickness);
-        }
-        Ok(())
+    for (i, c) in scene.cloths.iter().enumerate() {
+        list.push(cloth(world, c).map_err(|error| BodyError {
+            body: format!("cloths[{i}]"),
+            error,
+        })?);
     }
+    Ok(list)
 }

@@ -3,44 +3,51 @@
 mod balls;
 mod bodies;
 mod camera;
-mod contacts;
 mod input;
+mod level;
 
-pub use balls::Balls;
-pub use bodies::{Bodies, BodyError, Deformable};
+pub use balls::Ball;
+pub use bodies::{BodyError, Deformable};
 pub use camera::OrbitCamera;
 pub use input::InputState;
+pub use level::world_config;
 
-use crate::scene::SceneDesc;
-use glam::Vec3;
+use crate::physics::world::World;
+use crate::physics::{hash_vec3s, HASH_SEED};
+use crate::scene::{SceneDesc, TerrainGrid};
+use std::sync::Arc;
 
 /// Everything that changes while a scene runs.
 #[derive(Clone, Debug)]
 pub struct Game {
     /// The scene it was built from (static props are drawn straight from it).
     pub scene: SceneDesc,
+    /// Every dynamic body and static collider.
+    pub world: World,
     /// Dynamic spheres.
-    pub balls: Balls,
+    pub balls: Vec<Ball>,
     /// Jellies and cloth.
-    pub bodies: Bodies,
+    pub bodies: Vec<Deformable>,
+    /// Height samples of the terrain, when the scene has one (shared with the renderer).
+    pub terrain: Option<Arc<TerrainGrid>>,
     /// The view.
     pub camera: OrbitCamera,
-    gravity: Vec3,
 }
 
 impl Game {
     /// Builds the simulation state of a validated scene.
     pub fn new(scene: SceneDesc) -> Result<Self, BodyError> {
-        let balls = Balls::from_scene(&scene);
-        let bodies = Bodies::from_scene(&scene)?;
+        let (mut world, terrain) = level::build_level(&scene)?;
+        let bodies = bodies::add_bodies(&mut world, &scene)?;
+        let balls = balls::add_balls(&mut world, &scene)?;
         let camera = OrbitCamera::from_desc(&scene.camera);
-        let gravity = Vec3::from_array(scene.world.gravity);
         Ok(Self {
             scene,
+            world,
             balls,
             bodies,
+            terrain: terrain.map(Arc::new),
             camera,
-            gravity,
         })
     }
 
@@ -51,10 +58,27 @@ impl Game {
 
     /// Advances the simulation by one fixed step.
     pub fn step(&mut self, dt: f32) {
-        self.balls.step(dt, self.gravity);
-        if let Err(e) = self.bodies.step() {
-            // Only a mesh edited into inconsistency fails; keep running rather than crash.
+        if let Err(e) = self.world.step(dt) {
+            // Only an absurd step fails (the clock never makes one); keep running, never crash.
             log::error!("physics step failed: {e}");
         }
+    }
+
+    /// Bit-exact hash of every body's state: equal natively and in wasm32 for the same scene
+    /// and step count.
+    pub fn state_hash(&self) -> u64 {
+        let mut h = HASH_SEED;
+        for body in &self.bodies {
+            if let Ok(mesh) = self.world.mesh(body.handle) {
+                let p = &mesh.particles;
+                h = hash_vec3s(h, p.pos.iter().chain(&p.vel));
+            }
+        }
+        for ball in &self.balls {
+            if let Ok((p, v)) = self.world.position_velocity(ball.handle) {
+                h = hash_vec3s(h, [&p, &v]);
+            }
+        }
+        h
     }
 }

@@ -18,15 +18,22 @@ fn fnv_bytes(mut h: u64, bytes: &[u8]) -> u64 {
     h
 }
 
-/// FNV-1a (64-bit) over the little-endian bit patterns of every position, then every velocity.
-pub fn state_hash(particles: &Particles) -> u64 {
-    let mut h = FNV_OFFSET;
-    for v in particles.pos.iter().chain(&particles.vel) {
+/// Starting value of [`hash_vec3s`] chains.
+pub const HASH_SEED: u64 = FNV_OFFSET;
+
+/// Continues FNV-1a hash `h` over the little-endian bit patterns of `values`.
+pub fn hash_vec3s<'a>(mut h: u64, values: impl IntoIterator<Item = &'a Vec3>) -> u64 {
+    for v in values {
         for c in v.to_array() {
             h = fnv_bytes(h, &c.to_bits().to_le_bytes());
         }
     }
     h
+}
+
+/// FNV-1a (64-bit) over the little-endian bit patterns of every position, then every velocity.
+pub fn state_hash(particles: &Particles) -> u64 {
+    hash_vec3s(FNV_OFFSET, particles.pos.iter().chain(&particles.vel))
 }
 
 /// A unit cube as 8 vertices and 12 consistently wound triangles.

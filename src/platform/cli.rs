@@ -11,8 +11,9 @@ const USAGE: &str = "usage:
       FLIP-compare two images; prints mean and 99th percentile, fails above X or Y
   wobble lab [--quick] --out DIR
       the integrator accuracy lab: CSV, SVG plots and report.md into DIR
-  wobble hash [--steps N]
-      the physics determinism hash (the page's wobble.physicsHash(N) must print the same)";
+  wobble hash [--steps N] [--scene NAME|FILE.json]
+      the physics determinism hash (the page's wobble.physicsHash(N) must print the same);
+      with --scene, the game's state hash after N steps (wobble.sceneHash(NAME, N))";
 
 /// Runs the command line; returns the exit code.
 pub fn main() -> i32 {
@@ -129,7 +130,10 @@ fn lab(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
 fn hash(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
     let flags = flags.as_ref().map_err(Clone::clone)?;
     let steps: u32 = flags.number("steps")?.unwrap_or(DEFAULT_HASH_STEPS);
-    println!("{:016x}", crate::physics::reference_hash_run(steps));
+    match flags.get("scene") {
+        Some(scene) => println!("{}", crate::app::scene_hash(scene, steps)?),
+        None => println!("{:016x}", crate::physics::reference_hash_run(steps)),
+    }
     Ok(())
 }
 

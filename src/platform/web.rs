@@ -34,6 +34,13 @@ pub fn physics_hash(steps: u32) -> String {
     format!("{:016x}", crate::physics::reference_hash_run(steps))
 }
 
+/// The game's state hash after `steps` fixed steps of built-in scene `scene` (collision world
+/// included), as hex: equal to `wobble hash --scene NAME --steps N` natively.
+#[wasm_bindgen(js_name = sceneHash)]
+pub fn scene_hash(scene: &str, steps: u32) -> Result<String, JsError> {
+    crate::app::scene_hash(scene, steps).map_err(|e| JsError::new(&e))
+}
+
 /// Starts `scene` (a built-in name) in `canvas`. `step_limit` (from the page's `?steps=N`)
 /// stops the simulation after that many fixed steps, so tests see a known frame.
 #[wasm_bindgen(js_name = startWobble)]

@@ -14,6 +14,7 @@ mod renderer;
 mod shaders;
 pub mod shadow_volume;
 mod targets;
+mod terrain;
 
 pub use context::GpuContext;
 pub use error::RenderError;

@@ -7,9 +7,13 @@ use super::gpu_mesh::{GpuMeshes, MESH_SLOTS};
 use super::passes::{FramePass, PassStats};
 use super::pipelines::Pipelines;
 use super::targets::FrameTargets;
-use crate::extract::{ExtractedFrame, GpuGlobals, GpuInstance, GpuLight, LIGHT_UNIFORM_STRIDE};
+use super::terrain::GpuTerrain;
+use crate::extract::{
+    ExtractedFrame, ExtractedInstance, GpuGlobals, GpuInstance, GpuLight, LIGHT_UNIFORM_STRIDE,
+};
 use glam::Vec3;
 use std::ops::Range;
+use std::sync::Arc;
 
 /// Exposure curve shared with `tone_map` in `shaders/tonemap.wgsl`.
 pub fn tone_map(c: Vec3) -> Vec3 {
@@ -48,6 +52,10 @@ pub struct Renderer {
     deform: Vec<Option<DeformGpu>>,
     /// This frame's deforming bodies: (key, instance index).
     deform_draws: Vec<(usize, u32)>,
+    /// The terrain's mesh, built when a frame first brings its grid.
+    terrain: Option<GpuTerrain>,
+    /// This frame's terrain instance, if it has terrain.
+    terrain_draw: Option<u32>,
 }
 
 fn uniform_entry(binding: u32, dynamic: bool, size: u64) -> wgpu::BindGroupLayoutEntry {
@@ -139,6 +147,8 @@ impl Renderer {
             stats: PassStats::default(),
             deform: Vec::new(),
             deform_draws: Vec::new(),
+            terrain: None,
+            terrain_draw: None,
         }
     }
 
@@ -242,6 +252,11 @@ impl Renderer {
                 );
                 self.stats.surface_draws += 1;
             }
+        }
+        if let (Some(terrain), Some(instance)) = (&self.terrain, self.terrain_draw) {
+            terrain.bind(pass, &self.instances);
+            pass.draw_indexed(0..terrain.index_count, 0, instance..instance + 1);
+            self.stats.surface_draws += 1;
         }
         pass.set_pipeline(deforming);
         for &(key, instance) in &self.deform_draws {
@@ -368,6 +383,7 @@ impl Renderer {
             instances.all = start..self.instance_scratch.len() as u32;
         }
         self.upload_deformables(device, queue, frame);
+        self.upload_terrain(device, frame);
         if self.instance_scratch.len() > self.instance_capacity {
             self.instance_capacity = self.instance_scratch.len().next_power_of_two();
             self.instances = instance_buffer(device, self.instance_capacity);
@@ -381,6 +397,31 @@ impl Renderer {
 }
 
 impl Renderer {
+    /// Builds the terrain mesh when the frame's grid is new, and appends its instance.
+    fn upload_terrain(&mut self, device: &wgpu::Device, frame: &ExtractedFrame) {
+        self.terrain_draw = None;
+        let Some(t) = &frame.terrain else {
+            return;
+        };
+        if !self
+            .terrain
+            .as_ref()
+            .is_some_and(|g| Arc::ptr_eq(&g.grid, &t.grid))
+        {
+            self.terrain = Some(GpuTerrain::new(device, Arc::clone(&t.grid)));
+        }
+        self.terrain_draw = Some(self.instance_scratch.len() as u32);
+        let instance = ExtractedInstance {
+            mesh: crate::extract::MeshKind::Plane,
+            world_from_local: glam::Mat4::IDENTITY,
+            albedo: t.albedo,
+            checker_tile: t.checker_tile,
+            specular: 0.05,
+            casts_shadow: false,
+        };
+        self.instance_scratch.push(instance.to_gpu());
+    }
+
     /// Builds buffers for bodies seen for the first time, refills every body's corners, and
     /// appends one instance per body (identity transform; albedo, normal mode, sphere centre).
     fn upload_deformables(

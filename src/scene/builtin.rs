@@ -17,6 +17,7 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
     ),
     ("jelly", include_str!("../../assets/scenes/jelly.json")),
     ("normals", include_str!("../../assets/scenes/normals.json")),
+    ("level", include_str!("../../assets/scenes/level.json")),
 ];
 
 pub(super) fn builtin_scene_text(name: &str) -> Option<&'static str> {

@@ -179,6 +179,32 @@ pub struct GroundDesc {
     /// Checker tile size, metres (0 = plain).
     #[serde(default)]
     pub tile: f32,
+    /// Rolling terrain over the same square instead of a flat plane.
+    #[serde(default)]
+    pub terrain: Option<TerrainDesc>,
+}
+
+/// Heightfield terrain: smooth hills (or dips) summed over the ground square.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TerrainDesc {
+    /// Height samples along each side (2..=257).
+    pub resolution: u32,
+    /// The bumps; the terrain is flat at y = 0 away from them.
+    #[serde(default)]
+    pub hills: Vec<HillDesc>,
+}
+
+/// One smooth bump: `height * (1 - (d / radius)^2)^2` within `radius` of `centre`.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HillDesc {
+    /// (x, z) of the top, metres.
+    pub centre: [f32; 2],
+    /// Reach, metres.
+    pub radius: f32,
+    /// Height at the centre, metres (negative for a dip).
+    pub height: f32,
 }
 
 /// Simulation settings of a scene.
@@ -238,6 +264,9 @@ pub struct SphereDesc {
     /// Bounce: 0 = dead, 1 = perfectly elastic.
     #[serde(default = "default_restitution")]
     pub restitution: f32,
+    /// Mass of a dynamic ball, kg.
+    #[serde(default = "default_ball_mass")]
+    pub mass: f32,
     /// Whether it casts a shadow.
     #[serde(default = "default_true")]
     pub casts_shadow: bool,
@@ -245,4 +274,8 @@ pub struct SphereDesc {
 
 fn default_restitution() -> f32 {
     0.6
+}
+
+fn default_ball_mass() -> f32 {
+    1.0
 }

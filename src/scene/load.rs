@@ -113,6 +113,16 @@ impl Validator<'_> {
         self.positive("ground.half_size", s.ground.half_size)?;
         self.colour("ground.color", &s.ground.color)?;
         self.finite("ground.tile", &[s.ground.tile])?;
+        if let Some(t) = &s.ground.terrain {
+            if !(2..=257).contains(&t.resolution) {
+                return Err(self.fail("ground.terrain.resolution".into(), "must be within 2..=257"));
+            }
+            for (i, h) in t.hills.iter().enumerate() {
+                self.finite(&format!("ground.terrain.hills[{i}].centre"), &h.centre)?;
+                self.positive(&format!("ground.terrain.hills[{i}].radius"), h.radius)?;
+                self.finite(&format!("ground.terrain.hills[{i}].height"), &[h.height])?;
+            }
+        }
         self.finite("world.gravity", &s.world.gravity)?;
         self.positive("world.fixed_dt", s.world.fixed_dt)?;
         if s.world.fixed_dt > 0.1 {
@@ -136,6 +146,7 @@ impl Validator<'_> {
             if !(0.0..=1.0).contains(&sp.restitution) {
                 return Err(self.fail(format!("spheres[{i}].restitution"), "must be within 0..=1"));
             }
+            self.positive(&format!("spheres[{i}].mass"), sp.mass)?;
         }
         for (i, j) in s.jellies.iter().enumerate() {
             self.finite(&format!("jellies[{i}].centre"), &j.centre)?;

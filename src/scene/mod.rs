@@ -5,11 +5,13 @@ mod desc;
 mod error;
 mod load;
 pub mod shapes;
+mod terrain;
 
 pub use builtin::BUILTIN_SCENES;
 pub use desc::{
-    AmbientDesc, BoxDesc, CameraDesc, ClothSheetDesc, GroundDesc, JellyDesc, JellyShape,
-    NormalMode, PointLightDesc, SceneDesc, SphereDesc, SunDesc, WorldDesc,
+    AmbientDesc, BoxDesc, CameraDesc, ClothSheetDesc, GroundDesc, HillDesc, JellyDesc, JellyShape,
+    NormalMode, PointLightDesc, SceneDesc, SphereDesc, SunDesc, TerrainDesc, WorldDesc,
 };
 pub use error::SceneError;
 pub use load::{load_scene, parse_scene};
+pub use terrain::{hill_height, terrain_grid, TerrainGrid};

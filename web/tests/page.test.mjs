@@ -98,6 +98,11 @@ test('physics in wasm is bit-identical to native', async () => {
     console.log(`physics hash after ${steps} steps of every integrator: wasm ${wasm}, native ${native}`);
     assert.match(native, /^[0-9a-f]{16}$/);
     assert.equal(wasm, native);
+    const level = await browser.page.evaluate((n) => window.wobble.sceneHash('level', n), 240);
+    const levelNative = execFileSync(BIN, ['hash', '--scene', 'level', '--steps', '240'], { encoding: 'utf8' }).trim();
+    console.log(`level (collision world) hash after 240 steps: wasm ${level}, native ${levelNative}`);
+    assert.match(levelNative, /^[0-9a-f]{16}$/);
+    assert.equal(level, levelNative);
   } finally {
     await browser.close();
   }

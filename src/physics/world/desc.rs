@@ -156,6 +156,17 @@ pub struct PlaneDesc {
     pub material: Material,
 }
 
+/// A static solid sphere (a boulder, a dome).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StaticSphereDesc {
+    /// Centre in metres.
+    pub centre: Vec3,
+    /// Radius in metres (> 0).
+    pub radius: f32,
+    /// Restitution and friction.
+    pub material: Material,
+}
+
 /// Static terrain: heights on a regular x-z grid, two triangles per cell (solid below).
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeightfieldDesc {

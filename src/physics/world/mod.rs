@@ -15,7 +15,7 @@ mod statics;
 
 pub use desc::{
     CapsuleDesc, DeformableDesc, DeformableKind, HeightfieldDesc, Material, PlaneDesc, SphereDesc,
-    StepStats, TriMeshDesc, WorldConfig, WorldError,
+    StaticSphereDesc, StepStats, TriMeshDesc, WorldConfig, WorldError,
 };
 pub use geometry::{closest_on_segment, closest_on_triangle};
 pub use statics::{Heightfield, SurfaceHit};
@@ -223,6 +223,14 @@ impl World {
     /// Adds an infinite static plane.
     pub fn add_plane(&mut self, d: &PlaneDesc) -> Result<ColliderHandle, WorldError> {
         Ok(self.add_static(StaticCollider::plane(d)?))
+    }
+
+    /// Adds a static solid sphere.
+    pub fn add_static_sphere(
+        &mut self,
+        d: &StaticSphereDesc,
+    ) -> Result<ColliderHandle, WorldError> {
+        Ok(self.add_static(StaticCollider::sphere(d)?))
     }
 
     /// Adds heightfield terrain.

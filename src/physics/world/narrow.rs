@@ -153,43 +153,65 @@ fn particles_vs_surface(
     };
     let bj = &bodies[j as usize];
     let gap = di.thickness + dj.thickness + reach;
+    let (lo, hi) = padded_bounds(&dj.pred, gap);
     for (p, &x) in di.pred.iter().enumerate() {
         let r = bj.radius + gap;
-        if (x - bj.centre).length_squared() > r * r {
+        if (x - bj.centre).length_squared() > r * r || x.cmplt(lo).any() || x.cmpgt(hi).any() {
             continue;
         }
-        // Far points only count when inside the body (then the skin was crossed).
-        if let Some((d2, tri)) = nearest_triangle(&dj.pred, &dj.triangles, x) {
-            let near = d2 <= gap * gap;
-            if near || inside_closed(&dj.pred, &dj.triangles, x) {
-                let side = Side::Triangle(j, tri, [0.0; 3]);
-                push(
-                    out,
-                    bodies,
-                    statics,
-                    Side::Particle(i, p as u32),
-                    side,
-                    f32::MAX,
-                );
-            }
+        if let Some(tri) = contact_triangle(&dj.pred, &dj.triangles, x, gap) {
+            let side = Side::Triangle(j, tri, [0.0; 3]);
+            push(
+                out,
+                bodies,
+                statics,
+                Side::Particle(i, p as u32),
+                side,
+                f32::MAX,
+            );
         }
     }
 }
 
-/// The triangle nearest `x` (faces, edges and vertices) and the squared distance to it.
+/// The triangle `x` touches: the nearest one within `gap`, or, when `x` is inside the closed
+/// surface (the skin was crossed), the nearest one at any distance.
+fn contact_triangle(pos: &[Vec3], triangles: &[[u32; 3]], x: Vec3, gap: f32) -> Option<[u32; 3]> {
+    match nearest_triangle(pos, triangles, x, gap) {
+        Some((_, tri)) => Some(tri),
+        None if inside_closed(pos, triangles, x) => {
+            nearest_triangle(pos, triangles, x, f32::INFINITY).map(|(_, tri)| tri)
+        }
+        None => None,
+    }
+}
+
+/// The triangle nearest `x` (faces, edges and vertices) among those whose plane passes within
+/// `within` of it, and the squared distance to it. The plane test is a cheap filter: a far point
+/// needs no closest-point search.
 ///
 /// Ties (a point nearest a shared edge or vertex) go to the triangle that faces the point most
 /// directly, so a corner resting on a corner pushes along the top face's normal, not a side's.
-fn nearest_triangle(pos: &[Vec3], triangles: &[[u32; 3]], x: Vec3) -> Option<(f32, [u32; 3])> {
+fn nearest_triangle(
+    pos: &[Vec3],
+    triangles: &[[u32; 3]],
+    x: Vec3,
+    within: f32,
+) -> Option<(f32, [u32; 3])> {
     let mut best: Option<(f32, f32, [u32; 3])> = None;
+    let within2 = within * within;
     for &tri in triangles {
         let [a, b, c] = tri.map(|k| pos[k as usize]);
+        let n = (b - a).cross(c - a);
+        let s = n.dot(x - a);
+        if s * s > within2 * n.length_squared() {
+            continue;
+        }
         let (q, _) = closest_on_triangle(x, a, b, c);
         let d2 = (x - q).length_squared();
-        let facing = || {
-            let n = (b - a).cross(c - a);
-            n.dot(x - q) / (n.length_squared() * d2).sqrt().max(1e-30)
-        };
+        if d2 > within2 {
+            continue;
+        }
+        let facing = || n.dot(x - q) / (n.length_squared() * d2).sqrt().max(1e-30);
         let better = match best {
             None => true,
             Some((b2, bf, _)) => {
@@ -220,15 +242,14 @@ fn mesh_features_vs_surface(
     };
     let (centre, r) = (body.centre, body.radius);
     let gap = d.thickness + reach;
+    let (lo, hi) = padded_bounds(&d.pred, gap);
     let mut probe = |x: Vec3| {
-        if (x - centre).length_squared() > r * r {
+        if (x - centre).length_squared() > r * r || x.cmplt(lo).any() || x.cmpgt(hi).any() {
             return;
         }
-        if let Some((d2, tri)) = nearest_triangle(&d.pred, &d.triangles, x) {
-            if d2 <= gap * gap || inside_closed(&d.pred, &d.triangles, x) {
-                let side = Side::Triangle(i, tri, [0.0; 3]);
-                push(out, bodies, statics, Side::Fixed(k, x), side, f32::MAX);
-            }
+        if let Some(tri) = contact_triangle(&d.pred, &d.triangles, x, gap) {
+            let side = Side::Triangle(i, tri, [0.0; 3]);
+            push(out, bodies, statics, Side::Fixed(k, x), side, f32::MAX);
         }
     };
     let (vertices, edges) = mesh.features();
@@ -253,6 +274,15 @@ fn mesh_features_vs_surface(
             probe(a + (b - a) * (t0 + (t1 - t0) * s as f32 / n as f32));
         }
     }
+}
+
+/// The box around `points`, grown by `pad` on every side: a point outside it touches nothing.
+fn padded_bounds(points: &[Vec3], pad: f32) -> (Vec3, Vec3) {
+    let (lo, hi) = points.iter().fold(
+        (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+        |(lo, hi), &p| (lo.min(p), hi.max(p)),
+    );
+    (lo - Vec3::splat(pad), hi + Vec3::splat(pad))
 }
 
 /// Whether `x` is behind every face plane of a (convex-ish) closed surface.

@@ -3,7 +3,9 @@
 
 use glam::{Vec2, Vec3};
 
-use super::desc::{HeightfieldDesc, Material, PlaneDesc, TriMeshDesc, WorldError};
+use super::desc::{
+    HeightfieldDesc, Material, PlaneDesc, StaticSphereDesc, TriMeshDesc, WorldError,
+};
 use super::geometry::{closest_on_triangle, direction_or, triangle_normal};
 
 /// Nearest surface point of a static collider: outward unit normal and signed distance (negative
@@ -20,6 +22,7 @@ pub struct SurfaceHit {
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) enum Static {
     Plane { normal: Vec3, offset: f32 },
+    Sphere { centre: Vec3, radius: f32 },
     Heightfield(Heightfield),
     Mesh(TriMesh),
 }
@@ -56,6 +59,13 @@ impl StaticCollider {
                 normal: *normal,
                 distance: normal.dot(p) - offset,
             },
+            Static::Sphere { centre, radius } => {
+                let (normal, dist) = direction_or(p - *centre, Vec3::Y);
+                SurfaceHit {
+                    normal,
+                    distance: dist - radius,
+                }
+            }
             Static::Heightfield(h) => h.nearest(p, reach)?,
             Static::Mesh(m) => m.nearest(p, reach)?,
         };
@@ -69,8 +79,30 @@ impl StaticCollider {
                 let c = centre.clamp(m.min, m.max);
                 (c - centre).length_squared() <= radius * radius
             }
+            Static::Sphere {
+                centre: c,
+                radius: r,
+            } => (*c - centre).length_squared() <= (r + radius) * (r + radius),
             _ => true,
         }
+    }
+}
+
+impl StaticCollider {
+    pub fn sphere(d: &StaticSphereDesc) -> Result<Self, WorldError> {
+        d.material.validate()?;
+        if !(d.centre.is_finite() && d.radius.is_finite() && d.radius > 0.0) {
+            return Err(WorldError::InvalidDesc {
+                what: "static sphere centre must be finite and radius > 0",
+            });
+        }
+        Ok(Self {
+            shape: Static::Sphere {
+                centre: d.centre,
+                radius: d.radius,
+            },
+            material: d.material,
+        })
     }
 }
 

@@ -1,0 +1,150 @@
+//! The level's static colliders, built from the scene: flat ground or heightfield terrain, boxes
+//! (walls, crates) as triangle meshes, static spheres.
+
+use super::BodyError;
+use crate::physics::quadtree::QuadtreeDesc;
+use crate::physics::world::{
+    HeightfieldDesc, Material, PlaneDesc, StaticSphereDesc, TriMeshDesc, World, WorldConfig,
+    WorldError,
+};
+use crate::physics::StepConfig;
+use crate::scene::{terrain_grid, BoxDesc, SceneDesc, TerrainGrid};
+use glam::{Quat, Vec2, Vec3};
+
+/// Substep of the game's world: 1/480 s, the lab's choice for the XPBD default (8 at 60 Hz).
+const SUBSTEP_HZ: f32 = 480.0;
+
+/// Static surfaces: firm and grippy.
+const GROUND: Material = Material {
+    restitution: 0.2,
+    friction: 0.7,
+};
+
+fn named(body: &str) -> impl Fn(WorldError) -> BodyError + '_ {
+    move |error| BodyError {
+        body: body.to_owned(),
+        error,
+    }
+}
+
+/// The world's configuration for a scene: its gravity and fixed step, a quadtree over its ground.
+pub fn world_config(scene: &SceneDesc) -> WorldConfig {
+    let mut step = StepConfig::game_default();
+    step.dt = scene.world.fixed_dt;
+    step.substeps = ((scene.world.fixed_dt * SUBSTEP_HZ).round() as u32).max(1);
+    step.environment.gravity = Vec3::from_array(scene.world.gravity);
+    step.environment.air_drag = 0.05;
+    WorldConfig {
+        step,
+        quadtree: QuadtreeDesc {
+            centre: Vec2::ZERO,
+            half_width: scene.ground.half_size,
+            ..QuadtreeDesc::default()
+        },
+        ..WorldConfig::default()
+    }
+}
+
+/// A world holding the scene's static colliders; returns the terrain samples when it has terrain.
+pub fn build_level(scene: &SceneDesc) -> Result<(World, Option<TerrainGrid>), BodyError> {
+    let mut world = World::new(world_config(scene)).map_err(named("world"))?;
+    let terrain = scene
+        .ground
+        .terrain
+        .as_ref()
+        .map(|t| terrain_grid(&scene.ground, t));
+    match &terrain {
+        Some(grid) => {
+            world
+                .add_heightfield(&HeightfieldDesc {
+                    origin: Vec2::from_array(grid.origin),
+                    spacing: grid.spacing,
+                    columns: grid.samples,
+                    rows: grid.samples,
+                    heights: grid.heights.clone(),
+                    material: GROUND,
+                })
+                .map_err(named("ground.terrain"))?;
+        }
+        None => {
+            world
+                .add_plane(&PlaneDesc {
+                    normal: Vec3::Y,
+                    offset: 0.0,
+                    material: GROUND,
+                })
+                .map_err(named("ground"))?;
+        }
+    }
+    for (i, b) in scene.boxes.iter().enumerate() {
+        world
+            .add_trimesh(&box_mesh(b))
+            .map_err(named(&format!("boxes[{i}]")))?;
+    }
+    for (i, s) in scene.spheres.iter().enumerate() {
+        if s.velocity.is_none() {
+            let desc = StaticSphereDesc {
+                centre: Vec3::from_array(s.centre),
+                radius: s.radius,
+                material: GROUND,
+            };
+            world
+                .add_static_sphere(&desc)
+                .map_err(named(&format!("spheres[{i}]")))?;
+        }
+    }
+    Ok((world, terrain))
+}
+
+/// A box as 8 corners and 12 outward triangles.
+fn box_mesh(b: &BoxDesc) -> TriMeshDesc {
+    let half = Vec3::from_array(b.half_extents);
+    let rotation = Quat::from_rotation_y(b.yaw_degrees.to_radians());
+    let centre = Vec3::from_array(b.centre);
+    let vertices = (0..8u32)
+        .map(|i| {
+            let sign = |bit: u32| if i & bit != 0 { 1.0 } else { -1.0 };
+            centre + rotation * (half * Vec3::new(sign(1), sign(2), sign(4)))
+        })
+        .collect();
+    // Corner i has x from bit 0, y from bit 1, z from bit 2; faces wound outward.
+    #[rustfmt::skip]
+    let triangles = vec![
+        [0, 2, 1], [1, 2, 3], // -z
+        [4, 5, 6], [5, 7, 6], // +z
+        [0, 1, 4], [1, 5, 4], // -y
+        [2, 6, 3], [3, 6, 7], // +y
+        [0, 4, 2], [2, 4, 6], // -x
+        [1, 3, 5], [3, 7, 5], // +x
+    ];
+    TriMeshDesc {
+        vertices,
+        triangles,
+        // A point is inside a wall only as deep as its thinnest half: deeper is the other side.
+        solid_depth: half.min_element(),
+        material: GROUND,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn box_triangles_face_outward() {
+        let b = BoxDesc {
+            centre: [1.0, 2.0, 3.0],
+            half_extents: [0.5, 1.0, 2.0],
+            yaw_degrees: 30.0,
+            color: [0.5; 3],
+            casts_shadow: true,
+        };
+        let mesh = box_mesh(&b);
+        let centre = Vec3::from_array(b.centre);
+        for t in &mesh.triangles {
+            let [a, p, q] = t.map(|i| mesh.vertices[i as usize]);
+            let n = (p - a).cross(q - a);
+            assert!(n.dot((a + p + q) / 3.0 - centre) > 0.0, "inward {t:?}");
+        }
+    }
+}
