@@ -1,4 +1,45 @@
-// One light's additive pass: Lambert + Blinn-Phong where the stencil says unshadowed.
+// One light's additive pass: Lambert + Blinn-Phong where the stencil says unshadowed, or, in
+// the shadow-map mode, where the light's map says so (src/render/shadow_map.rs).
+
+@group(1) @binding(0) var sun_map: texture_depth_2d;
+@group(1) @binding(1) var face_maps: texture_depth_2d_array;
+@group(1) @binding(2) var shadow_sampler: sampler_comparison;
+@group(1) @binding(3) var<uniform> shadow_matrices: array<mat4x4<f32>, 48>;
+
+// 1 where the light's shadow map sees `world` (params.y: 0 no map, 1 sun, 2 point faces;
+// params.z: normal offset; params.w: first matrix), filtered over 2 x 2 texels.
+fn map_visibility(world: vec3<f32>, n: vec3<f32>) -> f32 {
+    let kind = light.params.y;
+    if (kind < 0.5) {
+        return 1.0;
+    }
+    var index = u32(light.params.w);
+    var offset = light.params.z;
+    if (kind > 1.5) {
+        // The face by the major axis, in the order of point_faces: +x -x +y -y +z -z.
+        let d = world - light.position.xyz;
+        let a = abs(d);
+        var face = 4u + select(1u, 0u, d.z > 0.0);
+        if (a.x >= a.y && a.x >= a.z) {
+            face = select(1u, 0u, d.x > 0.0);
+        } else if (a.y >= a.z) {
+            face = 2u + select(1u, 0u, d.y > 0.0);
+        }
+        index = index + face;
+        offset = offset * length(d);
+    }
+    let p = shadow_matrices[index] * vec4<f32>(world + n * offset, 1.0);
+    let ndc = p.xyz / p.w;
+    let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
+    // Beyond the farthest caster is as deep as the map goes; nearer than the nearest, unshadowed.
+    let depth = clamp(ndc.z, 0.0, 1.0);
+    if (kind < 1.5) {
+        let seen = textureSampleCompareLevel(sun_map, shadow_sampler, uv, depth);
+        let inside = all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0));
+        return select(1.0, seen, inside);
+    }
+    return textureSampleCompareLevel(face_maps, shadow_sampler, uv, i32(index) - 1, depth);
+}
 
 @vertex
 fn vs_main(v: VertexIn, inst: InstanceIn) -> SurfaceOut {
@@ -27,7 +68,7 @@ fn fs_main(s: SurfaceOut) -> @location(0) vec4<f32> {
     let n_dot_l = dot(n, l);
     let diffuse = max(n_dot_l, 0.0);
     let specular = s.material.y * pow(max(dot(n, h), 0.0), SHININESS) * step(0.0, n_dot_l);
-    let radiance = light.radiance.rgb * attenuation;
+    let radiance = light.radiance.rgb * attenuation * map_visibility(s.world_pos, n);
     return vec4<f32>((surface_albedo(s) * diffuse + specular) * radiance, 1.0);
 }
 

@@ -4,8 +4,10 @@
 //! `WOBBLE_UPDATE_REFERENCES=1` (or `cargo xtask test --update-references`) rewrites the
 //! references instead. No GPU adapter is a failure, never a skip.
 
+use image::RgbaImage;
 use std::path::PathBuf;
 use wobble::platform::headless::{flip_compare, Headless};
+use wobble::render::ShadowMode;
 use wobble::scene::load_scene;
 
 /// Thresholds on FLIP: captures on the same driver match to within rounding, so a mean above
@@ -24,20 +26,38 @@ fn reference_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/reference")
 }
 
-fn check(name: &str, scene: &str, steps: u32, (width, height): (u32, u32), threshold: Threshold) {
+/// `scene` after `steps` fixed steps, drawn with `mode` shadows.
+fn capture(scene: &str, steps: u32, (width, height): (u32, u32), mode: ShadowMode) -> RgbaImage {
     let scene = load_scene(scene).unwrap_or_else(|e| panic!("{e}"));
     let mut headless =
         Headless::new().unwrap_or_else(|e| panic!("screenshot tests need a GPU adapter: {e}"));
-    let actual = headless
+    headless.renderer_mut().set_shadow_mode(mode);
+    headless
         .render_scene(scene, steps, width, height)
-        .unwrap_or_else(|e| panic!("capture of {name} failed: {e}"));
+        .unwrap_or_else(|e| panic!("capture failed: {e}"))
+}
+
+fn check(name: &str, scene: &str, steps: u32, size: (u32, u32), threshold: Threshold) {
+    check_mode(name, scene, steps, size, threshold, ShadowMode::Volumes);
+}
+
+/// Captures and compares against reference `name`; returns the capture.
+fn check_mode(
+    name: &str,
+    scene: &str,
+    steps: u32,
+    size: (u32, u32),
+    threshold: Threshold,
+    mode: ShadowMode,
+) -> RgbaImage {
+    let actual = capture(scene, steps, size, mode);
     let dir = reference_dir();
     let reference_path = dir.join(format!("{name}.png"));
     if std::env::var_os("WOBBLE_UPDATE_REFERENCES").is_some() {
         actual
             .save(&reference_path)
             .unwrap_or_else(|e| panic!("{}: {e}", reference_path.display()));
-        return;
+        return actual;
     }
     let reference = image::open(&reference_path)
         .unwrap_or_else(|e| {
@@ -64,6 +84,7 @@ fn check(name: &str, scene: &str, steps: u32, (width, height): (u32, u32), thres
             diff_path.display()
         );
     }
+    actual
 }
 
 #[test]
@@ -111,4 +132,26 @@ fn level_terrain_walls_and_bodies_resting_on_them() {
     // Two seconds in: jellies and cloth have landed on the heightfield terrain, the stack rests
     // against the back wall, the flag hangs between its posts; terrain receives their shadows.
     check("level-240", "level", 240, (400, 240), STRICT);
+}
+
+#[test]
+fn shadow_maps_and_shadow_volumes_agree_on_the_same_scenes() {
+    // The sun's orthographic map and a point light's six faces against the volumes: the same
+    // shadows, differing only along their edges (filtered and texel-bound in the maps).
+    for (scene, steps) in [("two-lights", 0), ("jelly", 120)] {
+        let name = format!("{scene}-maps");
+        let size = (320, 180);
+        let maps = check_mode(&name, scene, steps, size, STRICT, ShadowMode::Maps);
+        let volumes = capture(scene, steps, size, ShadowMode::Volumes);
+        let report = flip_compare(&volumes, &maps).unwrap_or_else(|e| panic!("{name}: {e}"));
+        eprintln!(
+            "{scene}: maps vs volumes FLIP mean {:.5} p99 {:.4}",
+            report.mean, report.p99
+        );
+        assert!(
+            report.mean < 0.01,
+            "{scene}: maps and volumes differ: mean {}",
+            report.mean
+        );
+    }
 }

@@ -12,12 +12,13 @@ export function showMessage(element, text) {
 }
 
 /** Starts Wobble in `canvas`; rejects with a readable message when it cannot. */
-export async function mount(canvas, { scene = 'basic', steps } = {}) {
+export async function mount(canvas, { scene = 'basic', steps, shadows = 'volumes' } = {}) {
   const loadMs = performance.now();
   if (!navigator.gpu) throw new Error(NO_WEBGPU);
   await init();
   sizeCanvas(canvas, canvas.clientWidth, canvas.clientHeight, window.devicePixelRatio);
   const app = await startWobble(canvas, scene, steps);
+  app.setShadowMode(shadows);
   let firstFrameMs = null;
   let running = true;
 
@@ -49,6 +50,8 @@ export async function mount(canvas, { scene = 'basic', steps } = {}) {
     physicsHash: (steps) => physicsHash(steps),
     /** Hash of a built-in scene's game state (collision world included) after `steps` steps. */
     sceneHash: (name, steps) => sceneHash(name, steps),
+    /** Shadows: 'volumes' (stencil shadow volumes) or 'maps' (shadow maps). */
+    setShadowMode: (mode) => app.setShadowMode(mode),
     /** Stops the animation loop. */
     stop: () => { running = false; },
   });
@@ -76,6 +79,12 @@ function attachControls(canvas, app) {
     drag = { x: e.clientX, y: e.clientY };
   });
   canvas.addEventListener('pointerup', () => { drag = null; });
+  // M switches shadow volumes and shadow maps, for a side-by-side look at the two.
+  window.addEventListener('keydown', (e) => {
+    if (e.key === 'm' || e.key === 'M') {
+      app.setShadowMode(app.stats().shadows === 'maps' ? 'volumes' : 'maps');
+    }
+  });
   canvas.addEventListener('wheel', (e) => {
     e.preventDefault();
     app.zoom(-Math.sign(e.deltaY));

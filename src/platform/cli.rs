@@ -1,11 +1,13 @@
 //! The native command line.
 
-use super::headless::{flip_compare, Headless};
+use super::headless::{flip_compare, render_bench, BenchOptions, Headless, BENCH_SCENES};
+use crate::render::ShadowMode;
 use crate::scene::load_scene;
 use std::path::Path;
 
 const USAGE: &str = "usage:
   wobble screenshot --scene NAME|FILE.json --frames N --size WxH --out FILE.png
+                    [--shadows volumes|maps]
       render the scene after N fixed steps, exactly as the page shows it
   wobble compare --reference A.png --actual B.png [--diff D.png] [--max-mean X] [--max-p99 Y]
       FLIP-compare two images; prints mean and 99th percentile, fails above X or Y
@@ -13,7 +15,9 @@ const USAGE: &str = "usage:
       the integrator accuracy lab: CSV, SVG plots and report.md into DIR
   wobble hash [--steps N] [--scene NAME|FILE.json]
       the physics determinism hash (the page's wobble.physicsHash(N) must print the same);
-      with --scene, the game's state hash after N steps (wobble.sceneHash(NAME, N))";
+      with --scene, the game's state hash after N steps (wobble.sceneHash(NAME, N))
+  wobble render-bench [--scenes a,b] [--frames N] [--size WxH] [--steps N] [--out FILE.md]
+      GPU ms per pass and wall ms per frame of each scene, shadow volumes and shadow maps";
 
 /// Runs the command line; returns the exit code.
 pub fn main() -> i32 {
@@ -23,6 +27,7 @@ pub fn main() -> i32 {
         Some("compare") => compare(&Flags::parse(&args[1..])),
         Some("lab") => lab(&Flags::parse(&args[1..])),
         Some("hash") => hash(&Flags::parse(&args[1..])),
+        Some("render-bench") => render_bench_cmd(&Flags::parse(&args[1..])),
         Some("help" | "--help" | "-h") => {
             println!("{USAGE}");
             Ok(())
@@ -101,7 +106,9 @@ fn screenshot(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
     let steps: u32 = flags.number("frames")?.ok_or("missing --frames")?;
     let (width, height) = parse_size(flags.require("size")?)?;
     let out = flags.require("out")?;
+    let mode = shadow_mode(flags)?;
     let mut headless = Headless::new().map_err(|e| e.to_string())?;
+    headless.renderer_mut().set_shadow_mode(mode);
     let image = headless
         .render_scene(scene, steps, width, height)
         .map_err(|e| e.to_string())?;
@@ -109,11 +116,40 @@ fn screenshot(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
         .save(out)
         .map_err(|e| format!("{out}: cannot write: {e}"))?;
     println!(
-        "wrote {out} ({width}x{height}, {steps} steps, {} on {})",
+        "wrote {out} ({width}x{height}, {steps} steps, shadow {}, {} on {})",
+        mode.name(),
         headless.ctx.adapter_name(),
         headless.ctx.backend_name()
     );
     Ok(())
+}
+
+fn render_bench_cmd(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
+    let flags = flags.as_ref().map_err(Clone::clone)?;
+    let scenes = match flags.get("scenes") {
+        Some(list) => list.split(',').map(str::to_owned).collect(),
+        None => BENCH_SCENES.iter().map(|s| (*s).to_owned()).collect(),
+    };
+    let options = BenchOptions {
+        scenes,
+        frames: flags.number("frames")?.unwrap_or(20),
+        size: parse_size(flags.get("size").unwrap_or("1280x720"))?,
+        steps: flags.number("steps")?.unwrap_or(120),
+    };
+    let report = render_bench(&options)?;
+    print!("{report}");
+    if let Some(path) = flags.get("out") {
+        std::fs::write(path, &report).map_err(|e| format!("{path}: cannot write: {e}"))?;
+    }
+    Ok(())
+}
+
+fn shadow_mode(flags: &Flags<'_>) -> Result<ShadowMode, String> {
+    match flags.get("shadows") {
+        None => Ok(ShadowMode::default()),
+        Some(text) => ShadowMode::parse(text)
+            .ok_or_else(|| format!("--shadows `{text}` must be `volumes` or `maps`")),
+    }
 }
 
 fn lab(flags: &Result<Flags<'_>, String>) -> Result<(), String> {

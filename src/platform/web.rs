@@ -126,6 +126,18 @@ impl Wobble {
         self.input.orbit += glam::Vec2::new(yaw, pitch);
     }
 
+    /// Switches shadows between `volumes` (stencil shadow volumes) and `maps` (shadow maps).
+    #[wasm_bindgen(js_name = setShadowMode)]
+    pub fn set_shadow_mode(&mut self, mode: &str) -> Result<(), JsError> {
+        let mode = crate::render::ShadowMode::parse(mode).ok_or_else(|| {
+            JsError::new(&format!(
+                "unknown shadow mode `{mode}`: use volumes or maps"
+            ))
+        })?;
+        self.renderer.set_shadow_mode(mode);
+        Ok(())
+    }
+
     /// Camera zoom steps (mouse wheel).
     pub fn zoom(&mut self, steps: f32) {
         self.input.zoom += steps;
@@ -180,6 +192,8 @@ impl Wobble {
         set("backend", self.ctx.backend_name().into()).map_err(js_err)?;
         set("width", self.config.width.into()).map_err(js_err)?;
         set("height", self.config.height.into()).map_err(js_err)?;
+        let shadows = self.renderer.shadow_mode().name();
+        set("shadows", shadows.into()).map_err(js_err)?;
         Ok(stats.into())
     }
 }

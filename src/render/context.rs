@@ -33,8 +33,9 @@ impl GpuContext {
             .map_err(|e| RenderError::NoAdapter {
                 hint: format!("{e}; {hint}"),
             })?;
-        // Unclipped depth lets shadow volumes reach infinity without a far-plane trick.
-        let optional = wgpu::Features::DEPTH_CLIP_CONTROL;
+        // Unclipped depth lets shadow volumes reach infinity without a far-plane trick;
+        // timestamps let `wobble render-bench` time each pass.
+        let optional = wgpu::Features::DEPTH_CLIP_CONTROL | wgpu::Features::TIMESTAMP_QUERY;
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("wobble device"),

@@ -43,6 +43,8 @@ pub struct DeformGpu {
     pub bounds: (Vec3, f32),
     /// (cap triangles, edge quads) of the volume.
     pub volume_size: (usize, usize),
+    /// The triangles it was built for: another body under the same key needs new buffers.
+    pub triangles: std::sync::Arc<[[u32; 3]]>,
 }
 
 /// Möller-Trumbore: distance along `dir` (unit or not) to the triangle, if hit.
@@ -138,6 +140,7 @@ impl DeformGpu {
             normals: Vec::new(),
             scratch: Vec::with_capacity(vertex_count),
             bounds: (Vec3::ZERO, 0.0),
+            triangles: std::sync::Arc::clone(&body.triangles),
             volume_size: (mesh.cap_triangles, mesh.edge_quads),
         }
     }

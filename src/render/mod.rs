@@ -12,13 +12,18 @@ mod passes;
 mod pipelines;
 mod renderer;
 mod shaders;
+pub mod shadow_map;
+mod shadow_map_gpu;
 pub mod shadow_volume;
 mod targets;
 mod terrain;
+mod timer;
 
 pub use context::GpuContext;
 pub use error::RenderError;
 pub use mesh::{GpuVertex, MeshData};
 pub use passes::{FramePass, PassStats};
 pub use renderer::{tone_map, Renderer, MAX_LIGHTS};
+pub use shadow_map::ShadowMode;
 pub use targets::{DEPTH_FORMAT, HDR_FORMAT};
+pub use timer::PassTimer;

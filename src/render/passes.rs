@@ -6,6 +6,8 @@
 pub enum FramePass {
     /// Depth and ambient light for every surface.
     Ambient,
+    /// Shadow-map mode: one light's (or one point-light face's) caster depth.
+    ShadowMap,
     /// Shadow volumes of light i into the stencil, then light i added where unshadowed.
     Light(usize),
     /// HDR to the output target.
@@ -21,6 +23,7 @@ impl FramePass {
     pub fn label(self) -> &'static str {
         match self {
             Self::Ambient => "ambient",
+            Self::ShadowMap => "shadow map",
             Self::Light(i) => LIGHT_LABELS.get(i).copied().unwrap_or("light"),
             Self::Tonemap => "tonemap",
         }
@@ -42,4 +45,8 @@ pub struct PassStats {
     pub volumes_culled: u32,
     /// Surface draw calls.
     pub surface_draws: u32,
+    /// Shadow-map depth passes (one per sun, six per point light).
+    pub map_passes: u32,
+    /// Caster draws into shadow maps.
+    pub map_draws: u32,
 }

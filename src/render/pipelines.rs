@@ -35,7 +35,7 @@ const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 9] = wgpu::vertex_attr_array!
 const DEFORM_ATTRIBUTES: [wgpu::VertexAttribute; 4] =
     wgpu::vertex_attr_array![11 => Float32x3, 12 => Float32x3, 13 => Float32x3, 14 => Float32x3];
 
-fn vertex_buffers(deform: bool) -> [Option<wgpu::VertexBufferLayout<'static>>; 2] {
+pub(super) fn vertex_buffers(deform: bool) -> [Option<wgpu::VertexBufferLayout<'static>>; 2] {
     let (stride, attributes): (usize, &'static [wgpu::VertexAttribute]) = match deform {
         false => (std::mem::size_of::<GpuVertex>(), &VERTEX_ATTRIBUTES),
         true => (std::mem::size_of::<DeformVertex>(), &DEFORM_ATTRIBUTES),
@@ -127,6 +127,7 @@ impl Pipelines {
     pub fn new(
         device: &wgpu::Device,
         scene_layout: &wgpu::BindGroupLayout,
+        shadow_lookup_layout: &wgpu::BindGroupLayout,
         tonemap_layout: &wgpu::BindGroupLayout,
         output_format: wgpu::TextureFormat,
     ) -> Self {
@@ -136,6 +137,12 @@ impl Pipelines {
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("scene"),
             bind_group_layouts: &[Some(scene_layout)],
+            immediate_size: 0,
+        });
+        // The light pass also reads the shadow maps (placeholders in the volume mode).
+        let lit_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("lit"),
+            bind_group_layouts: &[Some(scene_layout), Some(shadow_lookup_layout)],
             immediate_size: 0,
         });
         let hdr_target = |blend| {
@@ -196,7 +203,7 @@ impl Pipelines {
             label: "light",
             deform: false,
             module: &light_module,
-            layout: &layout,
+            layout: &lit_layout,
             depth_write: false,
             depth_compare: wgpu::CompareFunction::Equal,
             stencil: wgpu::StencilState {

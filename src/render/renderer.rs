@@ -6,14 +6,19 @@ use super::deform::DeformGpu;
 use super::gpu_mesh::{GpuMeshes, MESH_SLOTS};
 use super::passes::{FramePass, PassStats};
 use super::pipelines::Pipelines;
+use super::shadow_map::{ShadowMode, MAX_SHADOW_MATRICES};
+use super::shadow_map_gpu::ShadowMapGpu;
 use super::targets::FrameTargets;
 use super::terrain::GpuTerrain;
+use super::timer::PassTimer;
 use crate::extract::{
     ExtractedFrame, ExtractedInstance, GpuGlobals, GpuInstance, GpuLight, LIGHT_UNIFORM_STRIDE,
 };
-use glam::Vec3;
+use glam::{Mat4, Vec3};
 use std::ops::Range;
 use std::sync::Arc;
+
+mod maps;
 
 /// Exposure curve shared with `tone_map` in `shaders/tonemap.wgsl`.
 pub fn tone_map(c: Vec3) -> Vec3 {
@@ -56,6 +61,12 @@ pub struct Renderer {
     terrain: Option<GpuTerrain>,
     /// This frame's terrain instance, if it has terrain.
     terrain_draw: Option<u32>,
+    shadow_mode: ShadowMode,
+    maps: ShadowMapGpu,
+    /// This frame's shadow-map matrices (sun first, then six per point light).
+    map_matrices: Vec<Mat4>,
+    /// Per-pass GPU timing, when a benchmark asked for it.
+    timer: Option<PassTimer>,
 }
 
 fn uniform_entry(binding: u32, dynamic: bool, size: u64) -> wgpu::BindGroupLayoutEntry {
@@ -127,7 +138,14 @@ impl Renderer {
                 count: None,
             }],
         });
-        let pipelines = Pipelines::new(device, &scene_layout, &tonemap_layout, output_format);
+        let maps = ShadowMapGpu::new(device, &scene_layout);
+        let pipelines = Pipelines::new(
+            device,
+            &scene_layout,
+            &maps.lookup_layout,
+            &tonemap_layout,
+            output_format,
+        );
         let instance_capacity = 64;
         Self {
             output_format,
@@ -149,12 +167,44 @@ impl Renderer {
             deform_draws: Vec::new(),
             terrain: None,
             terrain_draw: None,
+            shadow_mode: ShadowMode::default(),
+            maps,
+            map_matrices: Vec::with_capacity(MAX_SHADOW_MATRICES),
+            timer: None,
         }
     }
 
     /// The output format the pipelines were built for.
     pub fn output_format(&self) -> wgpu::TextureFormat {
         self.output_format
+    }
+
+    /// Switches between stencil shadow volumes and shadow maps (from the next frame on).
+    pub fn set_shadow_mode(&mut self, mode: ShadowMode) {
+        self.shadow_mode = mode;
+    }
+
+    /// Times every pass of the following frames (see [`Renderer::pass_times`]); false when the
+    /// device has no timestamp queries.
+    pub fn enable_pass_timing(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> bool {
+        self.timer = PassTimer::new(device, queue);
+        self.timer.is_some()
+    }
+
+    /// GPU milliseconds of each pass of the last frame, waiting for it to finish.
+    pub fn pass_times(&self, device: &wgpu::Device) -> Result<Vec<(&'static str, f64)>, String> {
+        self.timer
+            .as_ref()
+            .map_or(Ok(Vec::new()), |t| t.read(device))
+    }
+
+    fn timestamps(&mut self, pass: FramePass) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
+        self.timer.as_mut()?.writes(pass.label())
+    }
+
+    /// How shadows are made.
+    pub fn shadow_mode(&self) -> ShadowMode {
+        self.shadow_mode
     }
 
     /// What the last frame drew and skipped.
@@ -165,6 +215,13 @@ impl Renderer {
     /// Shadow-volume geometry sizes: (cap triangles, edge quads) per caster mesh.
     pub fn volume_sizes(&self) -> [(usize, usize); MESH_SLOTS] {
         self.meshes.volume_sizes
+    }
+
+    /// (surface triangles, volume cap triangles, volume edge quads) of a built-in mesh.
+    pub fn mesh_sizes(&self, kind: crate::extract::MeshKind) -> (usize, usize, usize) {
+        let slot = GpuMeshes::slot(kind);
+        let (caps, quads) = self.meshes.volume_sizes[slot];
+        (self.meshes.surface_ranges[slot].len() / 3, caps, quads)
     }
 
     /// (cap triangles, edge quads) of each deforming body's volume, by key.
@@ -201,7 +258,13 @@ impl Renderer {
             label: Some("frame"),
         });
         self.stats = PassStats::default();
+        if let Some(t) = &mut self.timer {
+            t.begin_frame();
+        }
         self.ambient_pass(&mut encoder, &targets, frame);
+        if self.shadow_mode == ShadowMode::Maps {
+            self.map_passes(&mut encoder, frame);
+        }
         let frustum = Frustum::from_clip_from_world(frame.camera.clip_from_world);
         for (index, light) in frame.lights.iter().take(MAX_LIGHTS).enumerate() {
             if light.radiance.max_element() <= 0.0 || !frustum.sees_light(&light.kind) {
@@ -211,6 +274,9 @@ impl Renderer {
             self.light_pass(&mut encoder, &targets, &frustum, index, &light.kind);
         }
         self.tonemap_pass(&mut encoder, &targets, target);
+        if let Some(t) = &self.timer {
+            t.resolve(&mut encoder);
+        }
         queue.submit([encoder.finish()]);
         self.targets = Some(targets);
     }
@@ -228,7 +294,9 @@ impl Renderer {
             b: f64::from(sky.z),
             a: 1.0,
         };
-        let mut pass = begin_scene_pass(encoder, targets, FramePass::Ambient, Some(clear), true);
+        let ts = self.timestamps(FramePass::Ambient);
+        let mut pass =
+            begin_scene_pass(encoder, targets, FramePass::Ambient, Some(clear), true, ts);
         pass.set_bind_group(0, &self.scene_bind_group, &[0]);
         self.draw_surfaces(&mut pass, false);
         self.stats.passes += 1;
@@ -277,11 +345,29 @@ impl Renderer {
         light: &crate::extract::LightKind,
     ) {
         let offset = (index as u64 * LIGHT_UNIFORM_STRIDE) as u32;
-        let mut pass = begin_scene_pass(encoder, targets, FramePass::Light(index), None, false);
+        let ts = self.timestamps(FramePass::Light(index));
+        let mut pass = begin_scene_pass(encoder, targets, FramePass::Light(index), None, false, ts);
         pass.set_bind_group(0, &self.scene_bind_group, &[offset]);
-        // 1. Shadow volumes into the stencil (cleared to zero by the pass).
+        pass.set_bind_group(1, &self.maps.lookup, &[]);
+        if self.shadow_mode == ShadowMode::Volumes {
+            self.draw_volumes(&mut pass, frustum, light);
+        }
+        // 2. The light, added where the stencil is still zero (always, with shadow maps).
+        pass.set_stencil_reference(0);
+        self.draw_surfaces(&mut pass, true);
+        self.stats.passes += 1;
+        self.stats.lights_drawn += 1;
+    }
+
+    /// 1. Shadow volumes into the stencil (cleared to zero by the pass).
+    fn draw_volumes(
+        &mut self,
+        pass: &mut wgpu::RenderPass<'_>,
+        frustum: &Frustum,
+        light: &crate::extract::LightKind,
+    ) {
         pass.set_pipeline(&self.pipelines.volume);
-        self.meshes.bind_volumes(&mut pass, &self.instances);
+        self.meshes.bind_volumes(pass, &self.instances);
         for (slot, instances) in self.slots.iter().enumerate() {
             let Some(indices) = self.meshes.volume_ranges[slot].clone() else {
                 continue;
@@ -308,18 +394,13 @@ impl Renderer {
             };
             let (centre, radius) = body.bounds;
             if light_reaches(light, centre, radius) && frustum.sees_volume(centre, radius, light) {
-                body.bind(&mut pass, &self.instances);
+                body.bind(pass, &self.instances);
                 pass.draw_indexed(0..count, 0, instance..instance + 1);
                 self.stats.volume_draws += 1;
             } else {
                 self.stats.volumes_culled += 1;
             }
         }
-        // 2. The light, added where the stencil is still zero.
-        pass.set_stencil_reference(0);
-        self.draw_surfaces(&mut pass, true);
-        self.stats.passes += 1;
-        self.stats.lights_drawn += 1;
     }
 
     fn tonemap_pass(
@@ -328,6 +409,7 @@ impl Renderer {
         targets: &FrameTargets,
         output: &wgpu::TextureView,
     ) {
+        let timestamp_writes = self.timestamps(FramePass::Tonemap);
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some(FramePass::Tonemap.label()),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -340,7 +422,7 @@ impl Renderer {
                 },
             })],
             depth_stencil_attachment: None,
-            timestamp_writes: None,
+            timestamp_writes,
             occlusion_query_set: None,
             multiview_mask: None,
         });
@@ -358,10 +440,6 @@ impl Renderer {
             0,
             bytemuck::bytes_of(&frame.globals_to_gpu()),
         );
-        self.light_scratch.clear();
-        self.light_scratch
-            .extend(frame.lights.iter().take(MAX_LIGHTS).map(|l| l.to_gpu()));
-        queue.write_buffer(&self.lights, 0, bytemuck::cast_slice(&self.light_scratch));
         self.instance_scratch.clear();
         self.bounds_scratch.clear();
         for (slot, instances) in self.slots.iter_mut().enumerate() {
@@ -393,6 +471,13 @@ impl Renderer {
             0,
             bytemuck::cast_slice(&self.instance_scratch),
         );
+        self.light_scratch.clear();
+        self.light_scratch
+            .extend(frame.lights.iter().take(MAX_LIGHTS).map(|l| l.to_gpu()));
+        if self.shadow_mode == ShadowMode::Maps {
+            self.prepare_maps(device, queue, frame);
+        }
+        queue.write_buffer(&self.lights, 0, bytemuck::cast_slice(&self.light_scratch));
     }
 }
 
@@ -438,8 +523,25 @@ impl Renderer {
             if self.deform.len() <= body.key {
                 self.deform.resize_with(body.key + 1, || None);
             }
-            let gpu = self.deform[body.key]
-                .get_or_insert_with(|| DeformGpu::new(device, body, positions));
+            // A body's indices must stay inside its positions, or it is not drawn.
+            let needed = body
+                .triangles
+                .iter()
+                .flatten()
+                .max()
+                .map_or(0, |&i| i as usize + 1);
+            if positions.len() < needed {
+                continue;
+            }
+            let slot = &mut self.deform[body.key];
+            if slot
+                .as_ref()
+                .is_some_and(|g| !Arc::ptr_eq(&g.triangles, &body.triangles))
+            {
+                // Another body took this key (a new scene): build its own buffers.
+                *slot = None;
+            }
+            let gpu = slot.get_or_insert_with(|| DeformGpu::new(device, body, positions));
             gpu.update(queue, body, positions);
             let mode = match body.normals {
                 crate::scene::NormalMode::Face => 0.0,
@@ -469,6 +571,7 @@ fn begin_scene_pass<'e>(
     kind: FramePass,
     clear_color: Option<wgpu::Color>,
     clear_depth: bool,
+    timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
 ) -> wgpu::RenderPass<'e> {
     let load_color = clear_color.map_or(wgpu::LoadOp::Load, wgpu::LoadOp::Clear);
     let load_depth = if clear_depth {
@@ -499,7 +602,30 @@ fn begin_scene_pass<'e>(
                 store: wgpu::StoreOp::Discard,
             }),
         }),
-        timestamp_writes: None,
+        timestamp_writes,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
+/// A depth-only pass into one shadow map, cleared to the far plane.
+fn begin_map_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    target: &wgpu::TextureView,
+    timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(FramePass::ShadowMap.label()),
+        color_attachments: &[],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: target,
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(1.0),
+                store: wgpu::StoreOp::Store,
+            }),
+            stencil_ops: None,
+        }),
+        timestamp_writes,
         occlusion_query_set: None,
         multiview_mask: None,
     })

@@ -9,6 +9,8 @@ pub const AMBIENT: &str = include_str!("../../shaders/ambient.wgsl");
 pub const LIGHT: &str = include_str!("../../shaders/light.wgsl");
 /// Stencil shadow volumes.
 pub const SHADOW_VOLUME: &str = include_str!("../../shaders/shadow_volume.wgsl");
+/// Shadow-map depth from a light.
+pub const SHADOW_MAP: &str = include_str!("../../shaders/shadow_map.wgsl");
 /// HDR to output.
 pub const TONEMAP: &str = include_str!("../../shaders/tonemap.wgsl");
 

@@ -49,6 +49,20 @@ test('canvas follows the window size and devicePixelRatio', async () => {
   }
 });
 
+/** Screenshots the canvas and FLIP-compares it with native reference `name`; returns the output. */
+function compareWithNative(png, name) {
+  const actual = join(OUT, `${name}.browser.png`);
+  writeFileSync(actual, png);
+  const reference = join(REFERENCE, `${name}.png`);
+  const diff = join(OUT, `${name}.browser-diff.png`);
+  const out = execFileSync(BIN, ['compare', '--reference', reference, '--actual', actual,
+    '--diff', diff, '--max-mean', String(MAX_FLIP_MEAN),
+    '--max-p99', String(MAX_FLIP_P99)], { encoding: 'utf8' });
+  const colours = Number(/actual_colours=(\d+)/.exec(out)?.[1] ?? 0);
+  assert.ok(colours > 100, `canvas looks blank: only ${colours} colours`);
+  return out.trim();
+}
+
 test('canvas is lit and matches the native capture of the same step', async () => {
   const browser = await openBrowser({ width: 320, height: 180 });
   try {
@@ -57,16 +71,24 @@ test('canvas is lit and matches the native capture of the same step', async () =
     const held = await waitForStats(browser.page, (s) => s.steps === 60);
     await waitForStats(browser.page, new Function(`return (s) => s.frame >= ${held.frame + 3}`)());
     const png = await browser.page.locator('#wobble').screenshot();
-    const actual = join(OUT, 'basic-60.browser.png');
-    writeFileSync(actual, png);
-    const reference = join(REFERENCE, 'basic-60.png');
-    const diff = join(OUT, 'basic-60.browser-diff.png');
-    const out = execFileSync(BIN, ['compare', '--reference', reference, '--actual', actual,
-      '--diff', diff, '--max-mean', String(MAX_FLIP_MEAN),
-      '--max-p99', String(MAX_FLIP_P99)], { encoding: 'utf8' });
-    console.log(`browser vs native: ${out.trim()}`);
-    const colours = Number(/actual_colours=(\d+)/.exec(out)?.[1] ?? 0);
-    assert.ok(colours > 100, `canvas looks blank: only ${colours} colours`);
+    console.log(`browser vs native: ${compareWithNative(png, 'basic-60')}`);
+    assert.deepEqual(browser.consoleErrors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('shadow maps in the page match the native shadow-map capture; M switches modes', async () => {
+  const browser = await openBrowser({ width: 320, height: 180 });
+  try {
+    await browser.page.goto(`${BASE_URL}?scene=two-lights&steps=0&hud=0&shadows=maps`);
+    const shown = await waitForStats(browser.page, (s) => s.frame >= 3);
+    assert.equal(shown.shadows, 'maps');
+    const png = await browser.page.locator('#wobble').screenshot();
+    console.log(`browser vs native, shadow maps: ${compareWithNative(png, 'two-lights-maps')}`);
+    await browser.page.keyboard.press('m');
+    const switched = await waitForStats(browser.page, (s) => s.shadows === 'volumes');
+    assert.equal(switched.error, undefined);
     assert.deepEqual(browser.consoleErrors, []);
   } finally {
     await browser.close();

@@ -1,7 +1,9 @@
 //! Native offscreen rendering: the page's exact renderer, read back into an image.
 
+mod bench;
 mod compare;
 
+pub use bench::{render_bench, BenchOptions, BENCH_SCENES};
 pub use compare::{flip_compare, FlipReport};
 
 use crate::app::{App, LoopConfig};
@@ -43,6 +45,11 @@ impl Headless {
             renderer,
             frame: ExtractedFrame::default(),
         })
+    }
+
+    /// The renderer, for settings such as the shadow mode.
+    pub fn renderer_mut(&mut self) -> &mut Renderer {
+        &mut self.renderer
     }
 
     /// Renders what `app` shows now at `width` x `height` and reads it back.
