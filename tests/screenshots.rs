@@ -128,6 +128,13 @@ fn normal_modes_face_sphere_approximation_and_smooth() {
 }
 
 #[test]
+fn crease_threshold_keeps_cube_edges_sharp_while_smooth_rounds_them() {
+    // Three squashed cubes: face normals (faceted), smooth with a 60 degree crease (smooth
+    // faces, sharp edges), smooth with no crease (edges shaded round).
+    check("creases-90", "creases", 90, (400, 160), STRICT);
+}
+
+#[test]
 fn level_terrain_walls_and_bodies_resting_on_them() {
     // Two seconds in: jellies and cloth have landed on the heightfield terrain, the stack rests
     // against the back wall, the flag hangs between its posts; terrain receives their shadows.

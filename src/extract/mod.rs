@@ -135,6 +135,8 @@ pub struct ExtractedDeformable {
     pub centre: Vec3,
     /// How normals are made.
     pub normals: NormalMode,
+    /// Smooth mode: cosine of the crease angle.
+    pub crease_cos: f32,
     /// Linear albedo.
     pub albedo: Vec3,
 }
@@ -278,6 +280,7 @@ fn extract_deformables(game: &Game, out: &mut ExtractedFrame) {
             grid: body.grid,
             centre,
             normals: body.normals,
+            crease_cos: body.crease_cos,
             albedo: srgb_to_linear(body.color),
         });
     }

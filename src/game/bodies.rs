@@ -40,6 +40,8 @@ pub struct Deformable {
     pub color: [f32; 3],
     /// How its normals are made.
     pub normals: NormalMode,
+    /// Smooth normals keep edges creased where faces meet at more than this angle (cosine).
+    pub crease_cos: f32,
 }
 
 /// Why a scene's bodies or colliders could not be built.
@@ -95,6 +97,7 @@ fn jelly(world: &mut World, desc: &JellyDesc) -> Result<Deformable, WorldError> 
         centre: Some(centre),
         color: desc.color,
         normals: desc.normals,
+        crease_cos: desc.crease_degrees.to_radians().cos(),
     })
 }
 
@@ -139,6 +142,8 @@ fn cloth(world: &mut World, desc: &ClothSheetDesc) -> Result<Deformable, WorldEr
         centre: None,
         color: desc.color,
         normals: desc.normals,
+        // Grid normals are always smooth.
+        crease_cos: -1.0,
     })
 }
 

@@ -154,7 +154,7 @@ impl DeformGpu {
                     positions,
                     &body.triangles,
                     &self.adjacency,
-                    0.5,
+                    body.crease_cos,
                     &mut self.faces,
                     &mut self.normals,
                 ),

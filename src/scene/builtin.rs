@@ -18,6 +18,7 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
     ("jelly", include_str!("../../assets/scenes/jelly.json")),
     ("normals", include_str!("../../assets/scenes/normals.json")),
     ("level", include_str!("../../assets/scenes/level.json")),
+    ("creases", include_str!("../../assets/scenes/creases.json")),
 ];
 
 pub(super) fn builtin_scene_text(name: &str) -> Option<&'static str> {

@@ -75,12 +75,19 @@ pub struct JellyDesc {
     /// How normals are computed.
     #[serde(default)]
     pub normals: NormalMode,
+    /// Smooth normals: edges sharper than this angle stay creased, degrees (180 = all smooth).
+    #[serde(default = "default_crease")]
+    pub crease_degrees: f32,
     /// Surface spring stiffness, N/m (volume springs get half).
     #[serde(default = "default_jelly_stiffness")]
     pub stiffness: f32,
     /// Initial velocity, m/s.
     #[serde(default)]
     pub velocity: [f32; 3],
+}
+
+fn default_crease() -> f32 {
+    60.0
 }
 
 fn default_jelly_stiffness() -> f32 {

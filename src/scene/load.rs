@@ -153,6 +153,12 @@ impl Validator<'_> {
             self.positive(&format!("jellies[{i}].size"), j.size)?;
             self.colour(&format!("jellies[{i}].color"), &j.color)?;
             self.positive(&format!("jellies[{i}].stiffness"), j.stiffness)?;
+            if !(0.0..=180.0).contains(&j.crease_degrees) {
+                return Err(self.fail(
+                    format!("jellies[{i}].crease_degrees"),
+                    "must be within 0..=180",
+                ));
+            }
             self.finite(&format!("jellies[{i}].velocity"), &j.velocity)?;
         }
         for (i, c) in s.cloths.iter().enumerate() {
