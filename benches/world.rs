@@ -14,34 +14,13 @@ const DT: f32 = 1.0 / 60.0;
 
 /// A cube of side `s` with each face split into 2 x 2 quads (26 surface particles + centre).
 fn cube(s: f32, centre: Vec3) -> DeformableDesc {
-    let n = 2u32;
-    let mut pos = Vec::new();
-    let mut idx = Vec::new();
-    let faces = [
-        (0, n, 1, 2),
-        (0, 0, 2, 1),
-        (1, n, 2, 0),
-        (1, 0, 0, 2),
-        (2, n, 0, 1),
-        (2, 0, 1, 0),
-    ];
-    for (axis, fixed, u, v) in faces {
-        let base = pos.len() as u32;
-        for j in 0..=n {
-            for i in 0..=n {
-                let mut g = [0u32; 3];
-                (g[axis], g[u], g[v]) = (fixed, i, j);
-                pos.push(Vec3::from_array(g.map(|k| (k as f32 / n as f32 - 0.5) * s)) + centre);
-            }
-        }
-        let at = |i: u32, j: u32| base + j * (n + 1) + i;
-        for j in 0..n {
-            for i in 0..n {
-                idx.extend([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
-                idx.extend([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
-            }
-        }
-    }
+    let shape = wobble::scene::shapes::cube_grid(2);
+    let pos: Vec<Vec3> = shape
+        .positions
+        .iter()
+        .map(|&p| p * (0.5 * s) + centre)
+        .collect();
+    let idx = shape.indices;
     let desc = SoftBodyDesc {
         particle_mass: 0.05,
         centre_mass: 0.05,

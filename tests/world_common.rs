@@ -10,38 +10,13 @@ use wobble::physics::{build_soft_body, SoftBodyDesc, SpringKindParams};
 /// Positions and indices of an axis-aligned cube of side `size` centred on `centre`, each face
 /// split into `n x n` quads, counter-clockwise seen from outside.
 pub fn cube_mesh(size: f32, n: u32, centre: Vec3) -> (Vec<Vec3>, Vec<u32>) {
-    let mut pos = Vec::new();
-    let mut idx = Vec::new();
-    // (fixed axis, fixed value in grid units, u axis, v axis) with u x v pointing out.
-    let faces = [
-        (0, n, 1, 2),
-        (0, 0, 2, 1),
-        (1, n, 2, 0),
-        (1, 0, 0, 2),
-        (2, n, 0, 1),
-        (2, 0, 1, 0),
-    ];
-    for (axis, fixed, u, v) in faces {
-        let base = pos.len() as u32;
-        for j in 0..=n {
-            for i in 0..=n {
-                let mut g = [0u32; 3];
-                g[axis] = fixed;
-                g[u] = i;
-                g[v] = j;
-                let p = Vec3::from_array(g.map(|k| (k as f32 / n as f32 - 0.5) * size));
-                pos.push(p + centre);
-            }
-        }
-        let at = |i: u32, j: u32| base + j * (n + 1) + i;
-        for j in 0..n {
-            for i in 0..n {
-                idx.extend([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
-                idx.extend([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
-            }
-        }
-    }
-    (pos, idx)
+    let shape = wobble::scene::shapes::cube_grid(n);
+    let pos = shape
+        .positions
+        .iter()
+        .map(|&p| p * (0.5 * size) + centre)
+        .collect();
+    (pos, shape.indices)
 }
 
 /// A stiff soft cube ready to add to a world.

@@ -203,9 +203,7 @@ impl DeformGpu {
 
     /// Binds this body's corners and the shared instance buffer.
     pub fn bind(&self, pass: &mut wgpu::RenderPass<'_>, instances: &wgpu::Buffer) {
-        pass.set_vertex_buffer(0, self.vertices.slice(..));
-        pass.set_vertex_buffer(1, instances.slice(..));
-        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
+        super::gpu_mesh::bind_geometry(pass, &self.vertices, &self.indices, instances);
     }
 }
 

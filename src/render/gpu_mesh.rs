@@ -138,15 +138,28 @@ impl GpuMeshes {
 
     /// Binds surface geometry and the instance buffer.
     pub fn bind_surfaces(&self, pass: &mut wgpu::RenderPass<'_>, instances: &wgpu::Buffer) {
-        pass.set_vertex_buffer(0, self.surface_vertices.slice(..));
-        pass.set_vertex_buffer(1, instances.slice(..));
-        pass.set_index_buffer(self.surface_indices.slice(..), wgpu::IndexFormat::Uint32);
+        bind_geometry(
+            pass,
+            &self.surface_vertices,
+            &self.surface_indices,
+            instances,
+        );
     }
 
     /// Binds volume geometry and the instance buffer.
     pub fn bind_volumes(&self, pass: &mut wgpu::RenderPass<'_>, instances: &wgpu::Buffer) {
-        pass.set_vertex_buffer(0, self.volume_vertices.slice(..));
-        pass.set_vertex_buffer(1, instances.slice(..));
-        pass.set_index_buffer(self.volume_indices.slice(..), wgpu::IndexFormat::Uint32);
+        bind_geometry(pass, &self.volume_vertices, &self.volume_indices, instances);
     }
+}
+
+/// Every scene pipeline reads vertices at slot 0, instances at slot 1 and 32-bit indices.
+pub(super) fn bind_geometry(
+    pass: &mut wgpu::RenderPass<'_>,
+    vertices: &wgpu::Buffer,
+    indices: &wgpu::Buffer,
+    instances: &wgpu::Buffer,
+) {
+    pass.set_vertex_buffer(0, vertices.slice(..));
+    pass.set_vertex_buffer(1, instances.slice(..));
+    pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
 }

@@ -1,6 +1,7 @@
 //! The terrain on the GPU: a static mesh built once from the height samples the collider uses,
 //! split along the same cell diagonal, so what is drawn is what bodies rest on.
 
+use super::gpu_mesh::bind_geometry;
 use super::mesh::{GpuVertex, MeshData};
 use super::normals::grid_normals;
 use crate::scene::TerrainGrid;
@@ -79,9 +80,7 @@ impl GpuTerrain {
 
     /// Binds the terrain's geometry and the instance buffer.
     pub fn bind(&self, pass: &mut wgpu::RenderPass<'_>, instances: &wgpu::Buffer) {
-        pass.set_vertex_buffer(0, self.vertices.slice(..));
-        pass.set_vertex_buffer(1, instances.slice(..));
-        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
+        bind_geometry(pass, &self.vertices, &self.indices, instances);
     }
 }
 
