@@ -60,6 +60,38 @@ impl Frustum {
     }
 }
 
+/// The pixels a point light's range can touch, as a scissor rectangle `(x, y, width, height)`
+/// within a `width` x `height` target: the screen bounds of the box around its range sphere.
+/// The whole target when the box reaches behind the eye; `None` when it misses the target.
+pub fn light_scissor(
+    clip_from_world: Mat4,
+    light: &LightKind,
+    (width, height): (u32, u32),
+) -> Option<(u32, u32, u32, u32)> {
+    let LightKind::Point { position, range } = *light else {
+        return Some((0, 0, width, height));
+    };
+    let (mut lo, mut hi) = (glam::Vec2::splat(f32::MAX), glam::Vec2::splat(f32::MIN));
+    for corner in 0..8 {
+        let sign = |bit: u32| if corner & bit != 0 { 1.0 } else { -1.0 };
+        let p = position + Vec3::new(sign(1), sign(2), sign(4)) * range;
+        let clip = clip_from_world * p.extend(1.0);
+        if clip.w <= 1e-4 {
+            return Some((0, 0, width, height));
+        }
+        let ndc = glam::Vec2::new(clip.x, clip.y) / clip.w;
+        lo = lo.min(ndc);
+        hi = hi.max(ndc);
+    }
+    let (w, h) = (width as f32, height as f32);
+    // NDC y points up, pixel rows down.
+    let x0 = ((lo.x * 0.5 + 0.5) * w).floor().clamp(0.0, w);
+    let x1 = ((hi.x * 0.5 + 0.5) * w).ceil().clamp(0.0, w);
+    let y0 = ((0.5 - hi.y * 0.5) * h).floor().clamp(0.0, h);
+    let y1 = ((0.5 - lo.y * 0.5) * h).ceil().clamp(0.0, h);
+    (x1 > x0 && y1 > y0).then_some((x0 as u32, y0 as u32, (x1 - x0) as u32, (y1 - y0) as u32))
+}
+
 /// Whether a point light reaches a caster's bounding sphere at all.
 pub fn light_reaches(light: &LightKind, centre: Vec3, radius: f32) -> bool {
     match *light {
@@ -100,6 +132,33 @@ mod tests {
         let towards = LightKind::Directional { to_light: Vec3::Z };
         assert!(!f.sees_volume(behind, 1.0, &away));
         assert!(f.sees_volume(behind, 1.0, &towards));
+    }
+
+    #[test]
+    fn a_point_light_is_scissored_to_its_range_on_screen() {
+        let view =
+            glam::camera::rh::view::look_at_mat4(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y);
+        let proj = glam::camera::rh::proj::directx::perspective_infinite(1.0, 1.0, 0.1);
+        let m = proj * view;
+        let size = (200, 100);
+        let small = LightKind::Point {
+            position: Vec3::new(1.0, 0.0, 0.0),
+            range: 0.5,
+        };
+        let (x, y, w, h) = light_scissor(m, &small, size).unwrap();
+        // Right of centre, around the middle row, far smaller than the target.
+        assert!(
+            x > 100 && x + w <= 200 && y < 50 && y + h > 50,
+            "{x} {y} {w} {h}"
+        );
+        assert!(w * h < 200 * 100 / 4);
+        let around_eye = LightKind::Point {
+            position: Vec3::new(0.0, 0.0, 5.0),
+            range: 1.0,
+        };
+        assert_eq!(light_scissor(m, &around_eye, size), Some((0, 0, 200, 100)));
+        let sun = LightKind::Directional { to_light: Vec3::Y };
+        assert_eq!(light_scissor(m, &sun, size), Some((0, 0, 200, 100)));
     }
 
     #[test]

@@ -45,6 +45,8 @@ pub struct PassStats {
     pub volumes_culled: u32,
     /// Surface draw calls.
     pub surface_draws: u32,
+    /// Pixels inside the light passes' scissor rectangles, summed over lights.
+    pub light_pixels: u64,
     /// Shadow-map depth passes (one per sun, six per point light).
     pub map_passes: u32,
     /// Caster draws into shadow maps.

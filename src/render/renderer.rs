@@ -1,7 +1,7 @@
 //! The frame renderer: depth + ambient, then per light its stencil shadow volumes and an
 //! additive lighting pass masked by the stencil, then tone mapping into the caller's view.
 
-use super::culling::{light_reaches, Frustum};
+use super::culling::{light_reaches, light_scissor, Frustum};
 use super::deform::DeformGpu;
 use super::gpu_mesh::{GpuMeshes, MESH_SLOTS};
 use super::passes::{FramePass, PassStats};
@@ -267,11 +267,21 @@ impl Renderer {
         }
         let frustum = Frustum::from_clip_from_world(frame.camera.clip_from_world);
         for (index, light) in frame.lights.iter().take(MAX_LIGHTS).enumerate() {
-            if light.radiance.max_element() <= 0.0 || !frustum.sees_light(&light.kind) {
+            let scissor = light_scissor(frame.camera.clip_from_world, &light.kind, (width, height));
+            let Some(scissor) = scissor
+                .filter(|_| light.radiance.max_element() > 0.0 && frustum.sees_light(&light.kind))
+            else {
                 self.stats.lights_skipped += 1;
                 continue;
-            }
-            self.light_pass(&mut encoder, &targets, &frustum, index, &light.kind);
+            };
+            self.light_pass(
+                &mut encoder,
+                &targets,
+                &frustum,
+                index,
+                &light.kind,
+                scissor,
+            );
         }
         self.tonemap_pass(&mut encoder, &targets, target);
         if let Some(t) = &self.timer {
@@ -343,12 +353,16 @@ impl Renderer {
         frustum: &Frustum,
         index: usize,
         light: &crate::extract::LightKind,
+        (x, y, w, h): (u32, u32, u32, u32),
     ) {
         let offset = (index as u64 * LIGHT_UNIFORM_STRIDE) as u32;
         let ts = self.timestamps(FramePass::Light(index));
         let mut pass = begin_scene_pass(encoder, targets, FramePass::Light(index), None, false, ts);
         pass.set_bind_group(0, &self.scene_bind_group, &[offset]);
         pass.set_bind_group(1, &self.maps.lookup, &[]);
+        // A point light touches only the pixels of its range: volumes and shading stay inside.
+        pass.set_scissor_rect(x, y, w, h);
+        self.stats.light_pixels += u64::from(w) * u64::from(h);
         if self.shadow_mode == ShadowMode::Volumes {
             self.draw_volumes(&mut pass, frustum, light);
         }

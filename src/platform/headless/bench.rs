@@ -85,8 +85,8 @@ pub fn render_bench(options: &BenchOptions) -> Result<String, String> {
             " unavailable (no TIMESTAMP_QUERY)"
         }
     );
-    out.push_str("| scene | shadows | triangles | volume caps | volume quads | ambient | shadow maps | lights | tonemap | GPU total | wall per frame |\n");
-    out.push_str("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    out.push_str("| scene | shadows | triangles | volume caps | volume quads | lit screens | ambient | shadow maps | lights | tonemap | GPU total | wall per frame |\n");
+    out.push_str("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     let target = headless
         .ctx
         .device
@@ -145,13 +145,15 @@ pub fn render_bench(options: &BenchOptions) -> Result<String, String> {
                 }
             }
             let (tris, caps, quads) = geometry(&headless, &frame);
+            // Light passes' scissored area in full screens (the sun is always one).
+            let lit = headless.renderer.stats().light_pixels as f64 / f64::from(w * h);
             let mut cell = |k: &str| match passes.get_mut(k) {
                 Some(v) => format!("{:.2}", median(v)),
                 None => "-".into(),
             };
             let _ = writeln!(
                 out,
-                "| {} | {} | {tris} | {} | {} | {} | {} | {} | {} | {} | {:.2} |",
+                "| {} | {} | {tris} | {} | {} | {lit:.2} | {} | {} | {} | {} | {} | {:.2} |",
                 name,
                 mode.name(),
                 if mode == ShadowMode::Volumes {
