@@ -220,6 +220,32 @@ mod tests {
     }
 
     #[test]
+    fn bad_terrain_and_crease_values_name_their_field() {
+        let base = builtin_scene_text("level").expect("level exists");
+        let mut json: serde_json::Value = serde_json::from_str(base).expect("valid json");
+        json["ground"]["terrain"]["hills"][1]["radius"] = serde_json::json!(0.0);
+        let err = parse_scene("hills.json", &json.to_string()).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "hills.json: `ground.terrain.hills[1].radius` must be greater than zero"
+        );
+        let mut json: serde_json::Value = serde_json::from_str(base).expect("valid json");
+        json["ground"]["terrain"]["resolution"] = serde_json::json!(1);
+        let err = parse_scene("grid.json", &json.to_string()).unwrap_err();
+        assert!(
+            err.to_string().contains("ground.terrain.resolution"),
+            "{err}"
+        );
+        let mut json: serde_json::Value = serde_json::from_str(base).expect("valid json");
+        json["jellies"][0]["crease_degrees"] = serde_json::json!(200.0);
+        let err = parse_scene("crease.json", &json.to_string()).unwrap_err();
+        assert!(
+            err.to_string().contains("jellies[0].crease_degrees"),
+            "{err}"
+        );
+    }
+
+    #[test]
     fn unknown_field_is_rejected() {
         let base = builtin_scene_text("basic").expect("basic exists");
         let mut json: serde_json::Value = serde_json::from_str(base).expect("valid json");
