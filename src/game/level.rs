@@ -7,7 +7,7 @@ use crate::physics::world::{
     HeightfieldDesc, Material, PlaneDesc, StaticSphereDesc, TriMeshDesc, World, WorldConfig,
     WorldError,
 };
-use crate::physics::StepConfig;
+use crate::physics::{unit_cube, StepConfig};
 use crate::scene::{terrain_grid, BoxDesc, SceneDesc, TerrainGrid};
 use glam::{Quat, Vec2, Vec3};
 
@@ -96,27 +96,17 @@ pub fn build_level(scene: &SceneDesc) -> Result<(World, Option<TerrainGrid>), Bo
     Ok((world, terrain))
 }
 
-/// A box as 8 corners and 12 outward triangles.
+/// A box as 8 corners and 12 outward triangles (the physics unit cube, placed).
 fn box_mesh(b: &BoxDesc) -> TriMeshDesc {
     let half = Vec3::from_array(b.half_extents);
     let rotation = Quat::from_rotation_y(b.yaw_degrees.to_radians());
     let centre = Vec3::from_array(b.centre);
-    let vertices = (0..8u32)
-        .map(|i| {
-            let sign = |bit: u32| if i & bit != 0 { 1.0 } else { -1.0 };
-            centre + rotation * (half * Vec3::new(sign(1), sign(2), sign(4)))
-        })
+    let (corners, indices) = unit_cube();
+    let vertices = corners
+        .iter()
+        .map(|&p| centre + rotation * (half * 2.0 * p))
         .collect();
-    // Corner i has x from bit 0, y from bit 1, z from bit 2; faces wound outward.
-    #[rustfmt::skip]
-    let triangles = vec![
-        [0, 2, 1], [1, 2, 3], // -z
-        [4, 5, 6], [5, 7, 6], // +z
-        [0, 1, 4], [1, 5, 4], // -y
-        [2, 6, 3], [3, 6, 7], // +y
-        [0, 4, 2], [2, 4, 6], // -x
-        [1, 3, 5], [3, 7, 5], // +x
-    ];
+    let triangles = indices.chunks(3).map(|t| [t[0], t[1], t[2]]).collect();
     TriMeshDesc {
         vertices,
         triangles,

@@ -267,10 +267,11 @@ impl Renderer {
         }
         let frustum = Frustum::from_clip_from_world(frame.camera.clip_from_world);
         for (index, light) in frame.lights.iter().take(MAX_LIGHTS).enumerate() {
-            let scissor = light_scissor(frame.camera.clip_from_world, &light.kind, (width, height));
-            let Some(scissor) = scissor
-                .filter(|_| light.radiance.max_element() > 0.0 && frustum.sees_light(&light.kind))
-            else {
+            let visible = light.radiance.max_element() > 0.0 && frustum.sees_light(&light.kind);
+            let scissor = visible
+                .then(|| light_scissor(frame.camera.clip_from_world, &light.kind, (width, height)))
+                .flatten();
+            let Some(scissor) = scissor else {
                 self.stats.lights_skipped += 1;
                 continue;
             };

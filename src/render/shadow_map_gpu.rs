@@ -205,14 +205,7 @@ impl ShadowMapGpu {
             0,
             bytemuck::cast_slice(&self.staging),
         );
-        for (i, m) in matrices.iter().enumerate() {
-            let offset = 64 * i as u64;
-            queue.write_buffer(
-                &self.lookup_matrices,
-                offset,
-                bytemuck::cast_slice(&m.to_cols_array()),
-            );
-        }
+        queue.write_buffer(&self.lookup_matrices, 0, bytemuck::cast_slice(matrices));
     }
 
     /// The depth target of matrix `index`: the sun's map for 0, then one face per matrix.

@@ -83,10 +83,14 @@ impl Renderer {
         let lights = &frame.lights[..frame.lights.len().min(MAX_LIGHTS)];
         let mut first_face = 1;
         for (index, light) in lights.iter().enumerate() {
-            let params = self.light_scratch.get(index).map(|g| g.params);
-            let Some(params) = params.filter(|p| p[1] > 0.5) else {
+            // Lights whose lookup got no map (a sun without casters) have nothing to draw.
+            if !self
+                .light_scratch
+                .get(index)
+                .is_some_and(|g| g.params[1] > 0.5)
+            {
                 continue;
-            };
+            }
             match light.kind {
                 LightKind::Directional { .. } => self.map_pass(encoder, 0, None),
                 LightKind::Point { .. } => {
@@ -96,7 +100,6 @@ impl Renderer {
                     first_face += 6;
                 }
             }
-            debug_assert!(params[3] >= 0.0);
         }
     }
 
