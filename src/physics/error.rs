@@ -100,6 +100,29 @@ pub enum PhysicsError {
     TooManySpringKinds,
     /// More particles than a `u32` index can address.
     TooManyParticles,
+    /// A particle's stored state is invalid (edited by hand).
+    InvalidParticle {
+        /// The particle.
+        particle: u32,
+        /// What is wrong.
+        what: &'static str,
+    },
+    /// An explicit integrator would apply a particle's spring damping unstably at this substep.
+    UnstableDamping {
+        /// The particle with the largest load of damping per mass.
+        particle: u32,
+        /// `h * inverse mass * sum of its springs' damping`.
+        factor: f32,
+        /// The integrator's name.
+        integrator: &'static str,
+    },
+    /// A step produced a non-finite state or a runaway speed; the mesh was restored.
+    Diverged {
+        /// The first offending particle.
+        particle: u32,
+        /// Its speed in m/s (NaN when the state is not finite).
+        speed: f32,
+    },
     /// The cloth grid is too small.
     ClothTooSmall {
         /// Columns requested.
@@ -162,6 +185,21 @@ impl fmt::Display for PhysicsError {
                 f,
                 "mesh arrays disagree in length ({what}); build meshes with SpringMesh's add_* methods"
             ),
+            Self::InvalidParticle { particle, what } => {
+                write!(f, "particle {particle}: {what}")
+            }
+            Self::UnstableDamping { particle, factor, integrator } => write!(
+                f,
+                "{integrator} would be unstable: particle {particle} has substep x damping / mass = {factor:.3} (at most {}); use XPBD or implicit Euler, more substeps, heavier particles or less damping",
+                super::integrate::EXPLICIT_DAMPING_LIMIT
+            ),
+            Self::Diverged { particle, speed } => {
+                if speed.is_nan() {
+                    write!(f, "the step diverged: particle {particle} became NaN or infinite; the mesh was put back where it was before the step, at rest")
+                } else {
+                    write!(f, "the step diverged: particle {particle} reached {speed:.0} m/s; the mesh was put back where it was before the step, at rest")
+                }
+            }
             Self::TooManySpringKinds => write!(f, "too many spring kinds (at most 65536)"),
             Self::TooManyParticles => write!(f, "too many particles (at most 2^32 - 1)"),
             Self::ClothTooSmall { width, height } => write!(

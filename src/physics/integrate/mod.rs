@@ -93,8 +93,11 @@ pub struct StepConfig {
     pub cg_iterations: u32,
     /// Conjugate gradient stops when the residual norm falls below this times the right-hand side's.
     pub cg_tolerance: f32,
-    /// Constraint passes per XPBD substep (>= 1; the paper's small-steps method uses 1).
+    /// Symmetric constraint sweeps (forward, then backward) per XPBD substep (1 to 100).
     pub xpbd_iterations: u32,
+    /// A step that leaves any free particle faster than this (m/s) has diverged: it is undone and
+    /// reported (see [`Stepper::step`]). Default 1000 m/s.
+    pub runaway_speed: f32,
 }
 
 impl StepConfig {
@@ -110,6 +113,7 @@ impl StepConfig {
             cg_iterations: 50,
             cg_tolerance: 1e-4,
             xpbd_iterations: 1,
+            runaway_speed: 1000.0,
         }
     }
 
@@ -130,21 +134,54 @@ impl StepConfig {
                 expected: "finite, > 0 and <= 1 second",
             });
         }
-        let count = |name, v: u32| {
-            if (1..=1_000_000).contains(&v) {
+        let count = |name, v: u32, max: u32, expected| {
+            if (1..=max).contains(&v) {
                 Ok(())
             } else {
                 Err(PhysicsError::InvalidParameter {
                     name,
                     value: v.into(),
-                    expected: "between 1 and 1000000",
+                    expected,
                 })
             }
         };
-        count("substeps", self.substeps)?;
-        count("cg_iterations", self.cg_iterations)?;
-        count("xpbd_iterations", self.xpbd_iterations)?;
+        count(
+            "substeps",
+            self.substeps,
+            MAX_SUBSTEPS,
+            "between 1 and 1000",
+        )?;
+        count(
+            "cg_iterations",
+            self.cg_iterations,
+            1000,
+            "between 1 and 1000",
+        )?;
+        count(
+            "xpbd_iterations",
+            self.xpbd_iterations,
+            100,
+            "between 1 and 100",
+        )?;
         non_negative("cg_tolerance", self.cg_tolerance)?;
+        positive("runaway_speed", self.runaway_speed)?;
+        // Drag acts on velocity like a damper: explicit schemes overshoot once c h > 1; XPBD and
+        // implicit Euler apply it implicitly and take any rate up to the cap.
+        let drag_limit = if matches!(
+            self.integrator,
+            Integrator::Xpbd | Integrator::ImplicitEuler
+        ) {
+            MAX_AIR_DRAG
+        } else {
+            MAX_AIR_DRAG.min(1.0 / self.substep_dt())
+        };
+        if self.environment.air_drag > drag_limit {
+            return Err(PhysicsError::InvalidParameter {
+                name: "air_drag",
+                value: self.environment.air_drag.into(),
+                expected: "at most 100 1/s, and at most 1 / substep for explicit integrators",
+            });
+        }
         if let Some(s) = self.max_speed {
             positive("max_speed", s)?;
         }
@@ -156,6 +193,12 @@ impl StepConfig {
         self.dt / self.substeps as f32
     }
 }
+
+/// Most substeps per step: beyond this a step costs seconds, not milliseconds.
+pub const MAX_SUBSTEPS: u32 = 1000;
+
+/// Largest air drag rate in 1/s (a particle loses 63 % of its speed in 10 ms).
+pub const MAX_AIR_DRAG: f32 = 100.0;
 
 /// Buffers reused by every step; sized on first use and resized only when the mesh's size changes.
 #[derive(Debug, Default, Clone)]
@@ -179,7 +222,11 @@ pub(crate) struct Scratch {
     pub(crate) dir: Vec<Vec3>,
     pub(crate) coef: Vec<[f32; 3]>,
     pub(crate) lambda: Vec<f32>,
-    pub(crate) kind_coef: Vec<[f32; 2]>,
+    /// XPBD: springs in solve order, and their packed copy for the current step.
+    pub(crate) order: Vec<u32>,
+    pub(crate) packed: Vec<xpbd::Packed>,
+    /// Positions before the step, restored when it diverges.
+    pub(crate) good: Vec<Vec3>,
 }
 
 impl Scratch {
@@ -208,7 +255,7 @@ impl Scratch {
         self.dir.resize(m, Vec3::ZERO);
         self.coef.resize(m, [0.0; 3]);
         self.lambda.resize(m, 0.0);
-        self.kind_coef.resize(k, [0.0; 2]);
+        self.packed.resize(m, xpbd::Packed::default());
         (self.particles, self.springs, self.kinds) = (n, m, k);
         true
     }
@@ -263,8 +310,28 @@ impl Stepper {
     /// Advances `mesh` by `dt`: `substeps` times, evaluate the spring forces once from the start of
     /// the substep, integrate, then apply the seed's clamp (kinds with a tolerance) and the speed cap.
     ///
-    /// Fails only when the mesh is inconsistent (checked whenever its size changes).
+    /// Checked: the kinds and inverse masses are validated every step (fields edited by hand are
+    /// caught), an explicit integrator whose damping is unstable at this substep is refused before
+    /// it moves anything, and a step that ends with a non-finite state or a particle faster than
+    /// [`StepConfig::runaway_speed`] is undone: the mesh gets back its positions from before the
+    /// step, at rest, and the error names the particle.
     pub fn step(&mut self, mesh: &mut SpringMesh) -> Result<(), PhysicsError> {
+        self.prepare(mesh)?;
+        self.scratch.good.clear();
+        self.scratch.good.extend_from_slice(&mesh.particles.pos);
+        self.advance(mesh);
+        if let Err(e) = check_state(mesh, self.config.runaway_speed) {
+            let p = &mut mesh.particles;
+            p.pos.copy_from_slice(&self.scratch.good);
+            p.vel.fill(Vec3::ZERO);
+            return Err(e);
+        }
+        Ok(())
+    }
+
+    /// Validates what a step reads: array lengths, the springs' references when the shape changed,
+    /// every kind and every inverse mass, and the explicit integrators' damping bound.
+    pub(crate) fn prepare(&mut self, mesh: &SpringMesh) -> Result<(), PhysicsError> {
         let n = mesh.particles.len();
         let p = &mesh.particles;
         if p.vel.len() != n || p.force.len() != n || p.inv_mass.len() != n {
@@ -285,12 +352,34 @@ impl Stepper {
                 self.scratch.particles = usize::MAX;
                 return Err(e);
             }
+            xpbd::colour_order(mesh, &mut self.scratch.order);
         }
+        for k in &mesh.kinds {
+            k.validate()?;
+        }
+        if let Some(particle) = p
+            .inv_mass
+            .iter()
+            .position(|w| !(w.is_finite() && *w >= 0.0))
+        {
+            return Err(PhysicsError::InvalidParticle {
+                particle: particle as u32,
+                what: "inverse mass is negative or not finite",
+            });
+        }
+        check_explicit_damping(mesh, &self.config, &mut self.scratch.diag)
+    }
+
+    /// The step itself, after [`Self::prepare`]; the world checks the result once per frame.
+    pub(crate) fn advance(&mut self, mesh: &mut SpringMesh) {
         let h = self.config.substep_dt();
         let clamp = mesh.kinds.iter().any(|k| k.tolerance.is_some());
         self.cg_iterations_used = 0;
         if self.config.integrator == Integrator::VelocityVerlet {
             verlet::prime(mesh, &self.config, &mut self.scratch);
+        }
+        if self.config.integrator == Integrator::Xpbd {
+            xpbd::pack(mesh, &mut self.scratch, h);
         }
         for _ in 0..self.config.substeps {
             match self.config.integrator {
@@ -308,8 +397,77 @@ impl Stepper {
             }
             finish_substep(mesh, &self.config, clamp);
         }
-        Ok(())
     }
+}
+
+/// Explicit integrators apply a particle's spring damping as a force: with inverse mass `w` and
+/// damping coefficients summing to `B` over its springs, the velocity along a mode shrinks by
+/// `1 - h w B` per substep, which overshoots and grows once `h w B > 2` (a light centre particle
+/// with hundreds of damped springs). Refuse such a step instead of letting it pump energy.
+/// `sum` is scratch (one per particle).
+fn check_explicit_damping(
+    mesh: &SpringMesh,
+    config: &StepConfig,
+    sum: &mut [f32],
+) -> Result<(), PhysicsError> {
+    if matches!(
+        config.integrator,
+        Integrator::Xpbd | Integrator::ImplicitEuler
+    ) {
+        return Ok(());
+    }
+    if mesh.kinds.iter().all(|k| k.damping == 0.0) {
+        return Ok(());
+    }
+    sum.fill(0.0);
+    for (&[a, b], &kind) in mesh.springs.ends.iter().zip(&mesh.springs.kind) {
+        let Some(k) = mesh.kinds.get(usize::from(kind)) else {
+            continue;
+        };
+        sum[b as usize] += k.damping;
+        if !k.one_sided {
+            sum[a as usize] += k.damping;
+        }
+    }
+    let h = config.substep_dt();
+    for (i, (&bsum, &w)) in sum.iter().zip(&mesh.particles.inv_mass).enumerate() {
+        let factor = h * w * bsum;
+        if factor > EXPLICIT_DAMPING_LIMIT {
+            return Err(PhysicsError::UnstableDamping {
+                particle: i as u32,
+                factor,
+                integrator: config.integrator.name(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// `h w B` above this makes explicit damping alone grow (the stiffness has its own, tighter bound,
+/// which the divergence check catches).
+pub(crate) const EXPLICIT_DAMPING_LIMIT: f32 = 2.0;
+
+/// A step diverged when any position or velocity is not finite or any free particle moves faster
+/// than `runaway_speed`.
+pub(crate) fn check_state(mesh: &SpringMesh, runaway_speed: f32) -> Result<(), PhysicsError> {
+    let p = &mesh.particles;
+    let limit2 = runaway_speed * runaway_speed;
+    for (i, (x, v)) in p.pos.iter().zip(&p.vel).enumerate() {
+        if !(x.is_finite() && v.is_finite()) {
+            return Err(PhysicsError::Diverged {
+                particle: i as u32,
+                speed: f32::NAN,
+            });
+        }
+        let s2 = v.length_squared();
+        if s2 > limit2 && p.inv_mass[i] > 0.0 {
+            return Err(PhysicsError::Diverged {
+                particle: i as u32,
+                speed: s2.sqrt(),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Applies the seed's clamp and the speed cap after a substep.

@@ -19,6 +19,8 @@ pub(crate) struct Deformable {
     pub pred: Vec<Vec3>,
     /// Positions at the start of the substep (for positional friction).
     pub start: Vec<Vec3>,
+    /// Positions at the end of the last step that passed the divergence check.
+    pub good: Vec<Vec3>,
     /// Spacing at which static edges are sampled against this body's faces: half its shortest
     /// surface edge at rest.
     pub feature_spacing: f32,

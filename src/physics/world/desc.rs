@@ -262,6 +262,8 @@ pub struct StepStats {
     pub resting: u64,
     /// Bodies woken during the step.
     pub woken: u32,
+    /// Bodies put back after their step diverged.
+    pub bodies_restored: u32,
 }
 
 /// Why a world operation failed.

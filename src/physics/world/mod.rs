@@ -77,6 +77,17 @@ pub struct World {
     found: Vec<u32>,
     awake: Vec<u32>,
     stats: StepStats,
+    divergences: u64,
+    last_divergence: Option<Divergence>,
+}
+
+/// A body whose step diverged (non-finite state or runaway speed) and was put back.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Divergence {
+    /// The body.
+    pub body: BodyHandle,
+    /// What the physics layer found (names the particle).
+    pub error: crate::physics::PhysicsError,
 }
 
 impl World {
@@ -93,7 +104,14 @@ impl World {
             found: Vec::new(),
             awake: Vec::new(),
             stats: StepStats::default(),
+            divergences: 0,
+            last_divergence: None,
         })
+    }
+
+    /// Bodies restored after a diverged step since the world was made, and the latest one.
+    pub fn divergences(&self) -> (u64, Option<&Divergence>) {
+        (self.divergences, self.last_divergence.as_ref())
     }
 
     /// The configuration in use.
@@ -169,6 +187,7 @@ impl World {
         let shape = Shape::Deformable(Box::new(Deformable {
             pred: desc.mesh.particles.pos.clone(),
             start: desc.mesh.particles.pos.clone(),
+            good: desc.mesh.particles.pos.clone(),
             feature_spacing,
             mesh: desc.mesh,
             triangles: desc.triangles,

@@ -3,7 +3,9 @@
 use super::body::Shape;
 use super::contact::{solve_colliding, solve_resting};
 use super::desc::{StepStats, WorldError};
-use super::{ball, narrow, World};
+use super::{ball, narrow, BodyHandle, Divergence, World};
+use crate::physics::integrate::check_state;
+use glam::Vec3;
 
 impl World {
     /// Advances the world by `dt` seconds in `config.step.substeps` substeps. Each substep:
@@ -24,8 +26,11 @@ impl World {
     /// 6. **Resting contacts**: whatever still overlaps is pushed apart (positional correction)
     ///    with a fully inelastic impulse and Coulomb friction.
     ///
-    /// After the substeps, bodies that stayed calm long enough fall asleep. Nothing allocates once
-    /// the scratch buffers have grown to the scene's needs.
+    /// After the substeps, every awake soft body or cloth is checked: a non-finite state or a
+    /// particle faster than the step's `runaway_speed` puts the body back where it ended the last
+    /// good step, at rest; it is counted in [`StepStats::bodies_restored`] and
+    /// [`World::divergences`] and logged with its handle. Then bodies that stayed calm long enough
+    /// fall asleep. Nothing allocates once the scratch buffers have grown to the scene's needs.
     pub fn step(&mut self, dt: f32) -> Result<(), WorldError> {
         if !(dt.is_finite() && dt > 0.0 && dt <= 1.0) {
             return Err(WorldError::invalid("dt", dt, "finite, > 0 and <= 1 second"));
@@ -50,6 +55,7 @@ impl World {
             self.integrate(h)?; // 5
             self.resolve_resting(h); // 6
         }
+        self.check_divergence();
         self.update_sleep(dt);
         Ok(())
     }
@@ -164,10 +170,11 @@ impl World {
             let b = &mut self.bodies[i as usize];
             match &mut b.shape {
                 Shape::Deformable(d) => {
-                    if d.stepper.config().dt != h {
+                    if d.stepper.config() != &config {
                         d.stepper.set_config(config)?;
                     }
-                    d.stepper.step(&mut d.mesh)?;
+                    d.stepper.prepare(&d.mesh)?;
+                    d.stepper.advance(&mut d.mesh);
                     self.stats.particles_integrated += d.mesh.particles.len() as u64;
                 }
                 Shape::Ball(s) => {
@@ -185,6 +192,30 @@ impl World {
             }
         }
         Ok(())
+    }
+
+    /// Puts back every awake deformable whose step diverged; remembers the state of the others.
+    fn check_divergence(&mut self) {
+        let speed = self.config.step.runaway_speed;
+        for &i in &self.awake {
+            let Shape::Deformable(d) = &mut self.bodies[i as usize].shape else {
+                continue;
+            };
+            match check_state(&d.mesh, speed) {
+                Ok(()) => d.good.copy_from_slice(&d.mesh.particles.pos),
+                Err(error) => {
+                    d.mesh.particles.pos.copy_from_slice(&d.good);
+                    d.mesh.particles.vel.fill(Vec3::ZERO);
+                    log::warn!("body {i}: {error}");
+                    self.stats.bodies_restored += 1;
+                    self.divergences += 1;
+                    self.last_divergence = Some(Divergence {
+                        body: BodyHandle(i),
+                        error,
+                    });
+                }
+            }
+        }
     }
 
     /// Bodies calm for `sleep_time` fall asleep; the capsule never does.
