@@ -51,11 +51,6 @@ pub enum PhysicsError {
         /// The input vertex.
         vertex: usize,
     },
-    /// A vertex is not used by any triangle, so it would be a loose particle.
-    UnusedVertex {
-        /// The input vertex.
-        vertex: usize,
-    },
     /// A triangle has no area.
     DegenerateTriangle {
         /// The triangle (index / 3).
@@ -153,10 +148,6 @@ impl fmt::Display for PhysicsError {
             Self::NonFiniteVertex { vertex } => {
                 write!(f, "vertex {vertex} has a NaN or infinite coordinate")
             }
-            Self::UnusedVertex { vertex } => write!(
-                f,
-                "vertex {vertex} is not used by any triangle; remove it from the export"
-            ),
             Self::DegenerateTriangle { triangle, reason } => match reason {
                 DegenerateReason::RepeatedVertex => write!(
                     f,

@@ -65,6 +65,13 @@ impl SpringMesh {
         if rest <= 0.0 {
             return Err(PhysicsError::ZeroLengthSpring { a: a.0, b: b.0 });
         }
+        if !rest.is_finite() {
+            return Err(PhysicsError::InvalidParameter {
+                name: "rest length",
+                value: rest.into(),
+                expected: "finite (the mesh is too large: lower its scale)",
+            });
+        }
         self.springs.ends.push([a.0, b.0]);
         self.springs.rest.push(rest);
         self.springs.kind.push(kind.0);

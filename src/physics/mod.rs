@@ -20,6 +20,6 @@ pub use hash::{hash_vec3s, reference_hash_run, state_hash, HASH_SEED};
 pub use integrate::{Integrator, StepConfig, Stepper};
 pub use mesh::SpringMesh;
 pub use params::Environment;
-pub use particles::{ParticleId, Particles};
-pub use soft_body::{build_soft_body, SoftBody, SoftBodyDesc};
+pub use particles::{ParticleId, Particles, MAX_MASS, MIN_MASS};
+pub use soft_body::{build_soft_body, SoftBody, SoftBodyDesc, MAX_SCALE, MIN_SCALE};
 pub use springs::{accumulate_forces, spring_length, SpringKind, SpringKindParams, Springs};

@@ -5,6 +5,11 @@ use glam::Vec3;
 use super::params::positive;
 use super::PhysicsError;
 
+/// Lightest particle accepted, in kg (the solvers are tested from 1e-5 kg).
+pub const MIN_MASS: f32 = 1e-6;
+/// Heaviest particle accepted, in kg.
+pub const MAX_MASS: f32 = 1e6;
+
 /// Typed index of a particle inside one [`Particles`] set.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct ParticleId(pub u32);
@@ -41,9 +46,16 @@ impl Particles {
         self.pos.is_empty()
     }
 
-    /// Adds a particle at rest with the given mass (kg, finite and > 0).
+    /// Adds a particle at rest with the given mass (kg, between [`MIN_MASS`] and [`MAX_MASS`]).
     pub fn push(&mut self, pos: Vec3, mass: f32) -> Result<ParticleId, PhysicsError> {
         positive("mass", mass)?;
+        if !(MIN_MASS..=MAX_MASS).contains(&mass) {
+            return Err(PhysicsError::InvalidParameter {
+                name: "mass",
+                value: mass.into(),
+                expected: "between 1e-6 and 1e6 kg",
+            });
+        }
         for c in pos.to_array() {
             super::params::finite("position", c)?;
         }

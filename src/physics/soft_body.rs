@@ -1,5 +1,7 @@
 //! Soft body from an exported triangle mesh: weld, surface, diagonal and volume springs.
 
+use std::collections::HashMap;
+
 use glam::{DVec3, Vec3};
 
 use super::params::{finite, positive};
@@ -21,9 +23,11 @@ pub struct SoftBodyDesc {
     /// A diagonal is added across an edge only when the cosine of the angle between the two
     /// triangles' normals is at least this (0.5 = at most 60 degrees apart). Needs consistent winding.
     pub crease_cos: f32,
-    /// Vertices closer than this (per axis, quantised to a grid of this pitch) are welded; 0 welds only
-    /// bit-identical positions (`-0.0` equals `0.0`).
-    pub weld_epsilon: f32,
+    /// Vertices closer than this fraction of the mesh's bounding-box diagonal (per axis) are welded
+    /// into one particle, so the seams and pole copies an exporter leaves (and the rounding of
+    /// sin/cos or of a split face) close up. 0 welds only bit-identical positions (`-0.0` equals
+    /// `0.0`). Default 1e-5 (10 um on a 1 m mesh).
+    pub weld_tolerance: f32,
     /// Uniform scale applied to the positions before anything else, so rest lengths are the scaled ones.
     pub scale: f32,
     /// Translation applied after scaling.
@@ -39,7 +43,7 @@ impl Default for SoftBodyDesc {
             diagonal: SpringKindParams::new(400.0, 1.0),
             volume: SpringKindParams::new(200.0, 1.0),
             crease_cos: 0.5,
-            weld_epsilon: 0.0,
+            weld_tolerance: 1e-5,
             scale: 1.0,
             translation: Vec3::ZERO,
         }
@@ -63,6 +67,8 @@ pub struct SoftBody {
     pub diagonal_kind: SpringKind,
     /// Kind of the volume springs.
     pub volume_kind: SpringKind,
+    /// Input vertices no triangle uses (after welding): they get no particle and follow the centre.
+    pub unused_vertices: usize,
 }
 
 /// Builds a soft body from positions and triangle indices as a modelling package exports them.
@@ -79,8 +85,22 @@ pub fn build_soft_body(
     positive("particle_mass", desc.particle_mass)?;
     positive("centre_mass", desc.centre_mass)?;
     positive("scale", desc.scale)?;
+    if !(MIN_SCALE..=MAX_SCALE).contains(&desc.scale) {
+        return Err(PhysicsError::InvalidParameter {
+            name: "scale",
+            value: desc.scale.into(),
+            expected: "between 1e-6 and 1e6",
+        });
+    }
     finite("crease_cos", desc.crease_cos)?;
-    super::params::non_negative("weld_epsilon", desc.weld_epsilon)?;
+    super::params::non_negative("weld_tolerance", desc.weld_tolerance)?;
+    if desc.weld_tolerance > 0.01 {
+        return Err(PhysicsError::InvalidParameter {
+            name: "weld_tolerance",
+            value: desc.weld_tolerance.into(),
+            expected: "at most 0.01 of the mesh size (more would merge real vertices)",
+        });
+    }
     for c in desc.translation.to_array() {
         finite("translation", c)?;
     }
@@ -120,11 +140,9 @@ pub fn build_soft_body(
         return Err(PhysicsError::NonFiniteVertex { vertex });
     }
 
-    let (vertex_to_particle, particle_pos, unused) = weld(&placed, indices, desc.weld_epsilon);
+    let eps = weld_distance(&placed, indices, desc.weld_tolerance)?;
+    let (mut vertex_to_particle, particle_pos, unused_vertices) = weld(&placed, indices, eps);
     let triangles = welded_triangles(indices, &vertex_to_particle, &particle_pos)?;
-    if let Some(vertex) = unused {
-        return Err(PhysicsError::UnusedVertex { vertex });
-    }
 
     let mut mesh = SpringMesh::new();
     let surface_kind = mesh.add_kind(desc.surface)?;
@@ -151,6 +169,11 @@ pub fn build_soft_body(
     for i in 0..particle_pos.len() as u32 {
         mesh.add_spring(centre, ParticleId(i), volume_kind)?;
     }
+    for p in &mut vertex_to_particle {
+        if *p == u32::MAX {
+            *p = centre.0;
+        }
+    }
 
     Ok(SoftBody {
         mesh,
@@ -160,14 +183,55 @@ pub fn build_soft_body(
         surface_kind,
         diagonal_kind,
         volume_kind,
+        unused_vertices,
     })
 }
 
-/// Grid key of a position: exact bit patterns, or cells of `eps`.
+/// Smallest and largest accepted [`SoftBodyDesc::scale`].
+pub const MIN_SCALE: f32 = 1e-6;
+/// See [`MIN_SCALE`].
+pub const MAX_SCALE: f32 = 1e6;
+
+/// The absolute weld distance: `tolerance` times the bounding-box diagonal of the vertices the
+/// triangles use. Rejects a mesh whose size is not finite, and a distance so small next to the
+/// coordinates that f32 positions cannot resolve it (the grid key would saturate).
+fn weld_distance(placed: &[Vec3], indices: &[u32], tolerance: f32) -> Result<f32, PhysicsError> {
+    let (mut lo, mut hi) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
+    for &i in indices {
+        let p = placed[i as usize];
+        lo = lo.min(p);
+        hi = hi.max(p);
+    }
+    let diagonal = (hi.as_dvec3() - lo.as_dvec3()).length();
+    let largest = lo.abs().max(hi.abs()).max_element();
+    if !(diagonal.is_finite() && diagonal < f64::from(f32::MAX)) {
+        return Err(PhysicsError::InvalidParameter {
+            name: "scale",
+            value: diagonal,
+            expected: "small enough that the mesh's size (and every rest length) is finite",
+        });
+    }
+    if tolerance == 0.0 {
+        return Ok(0.0);
+    }
+    let eps = (f64::from(tolerance) * diagonal) as f32;
+    // A weld distance below the spacing of f32 values at these coordinates welds nothing useful;
+    // below 2^-40 of them the grid key loses meaning.
+    if !(eps > 0.0 && f64::from(largest) / f64::from(eps) < 2f64.powi(40)) {
+        return Err(PhysicsError::InvalidParameter {
+            name: "weld_tolerance",
+            value: tolerance.into(),
+            expected: "large enough to be resolved at the mesh's coordinates (weld distance > 2^-40 of the largest coordinate), or 0 for exact welding",
+        });
+    }
+    Ok(eps)
+}
+
+/// Grid cell of a position: exact bit patterns, or cells of `eps`.
 fn weld_key(p: Vec3, eps: f32) -> [i64; 3] {
     p.to_array().map(|c| {
         if eps > 0.0 {
-            (f64::from(c) / f64::from(eps)).round() as i64
+            (f64::from(c) / f64::from(eps)).floor() as i64
         } else {
             // Adding 0.0 turns -0.0 into +0.0 so both weld.
             i64::from((c + 0.0).to_bits())
@@ -175,29 +239,33 @@ fn weld_key(p: Vec3, eps: f32) -> [i64; 3] {
     })
 }
 
-/// Welds input vertices with equal keys. Particles are numbered in order of each group's smallest
-/// input vertex, so the result does not depend on anything but the input order. Also returns the
-/// first vertex whose group no triangle uses.
-fn weld(placed: &[Vec3], indices: &[u32], eps: f32) -> (Vec<u32>, Vec<Vec3>, Option<usize>) {
-    let mut keyed: Vec<([i64; 3], u32)> = placed
-        .iter()
-        .enumerate()
-        .map(|(i, &p)| (weld_key(p, eps), i as u32))
-        .collect();
-    keyed.sort_unstable();
-    // Representative (smallest input index) of each vertex's group.
+/// Welds input vertices within `eps` of each other per axis (0: equal positions only). Vertices
+/// are visited in input order and join the group of the first earlier vertex in reach (searched in
+/// the 27 neighbouring cells, so a seam straddling a cell border welds too), so the result depends
+/// on nothing but the input. Particles are numbered in order of each group's first vertex;
+/// vertices of groups no triangle uses map to `u32::MAX`. Also returns how many such vertices.
+fn weld(placed: &[Vec3], indices: &[u32], eps: f32) -> (Vec<u32>, Vec<Vec3>, usize) {
+    let mut cells: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
     let mut rep = vec![0u32; placed.len()];
-    let mut start = 0;
-    while start < keyed.len() {
-        let mut end = start + 1;
-        while end < keyed.len() && keyed[end].0 == keyed[start].0 {
-            end += 1;
+    for (v, &p) in placed.iter().enumerate() {
+        let key = weld_key(p, eps);
+        let mut best = v as u32;
+        let reach = if eps > 0.0 { 1 } else { 0 };
+        for dx in -reach..=reach {
+            for dy in -reach..=reach {
+                for dz in -reach..=reach {
+                    let k = [key[0] + dx, key[1] + dy, key[2] + dz];
+                    for &u in cells.get(&k).map_or(&[][..], Vec::as_slice) {
+                        let close = (placed[u as usize] - p).abs().max_element() <= eps;
+                        if close && rep[u as usize] < best {
+                            best = rep[u as usize];
+                        }
+                    }
+                }
+            }
         }
-        let first = keyed[start].1;
-        for &(_, v) in &keyed[start..end] {
-            rep[v as usize] = first;
-        }
-        start = end;
+        rep[v] = best;
+        cells.entry(key).or_default().push(v as u32);
     }
     let mut used = vec![false; placed.len()];
     for &i in indices {
@@ -205,17 +273,14 @@ fn weld(placed: &[Vec3], indices: &[u32], eps: f32) -> (Vec<u32>, Vec<Vec3>, Opt
     }
     let mut particle_of_rep = vec![u32::MAX; placed.len()];
     let mut particle_pos = Vec::new();
-    let mut unused = None;
     for v in 0..placed.len() {
-        if rep[v] as usize == v {
-            if !used[v] && unused.is_none() {
-                unused = Some(v);
-            }
+        if rep[v] as usize == v && used[v] {
             particle_of_rep[v] = particle_pos.len() as u32;
             particle_pos.push(placed[v]);
         }
     }
-    let map = rep.iter().map(|&r| particle_of_rep[r as usize]).collect();
+    let map: Vec<u32> = rep.iter().map(|&r| particle_of_rep[r as usize]).collect();
+    let unused = map.iter().filter(|&&p| p == u32::MAX).count();
     (map, particle_pos, unused)
 }
 
@@ -348,7 +413,7 @@ mod tests {
         ];
         let idx = [0, 1, 2, 1, 4, 3];
         let desc = SoftBodyDesc {
-            weld_epsilon: 1.0e-4,
+            weld_tolerance: 1.0e-4,
             ..SoftBodyDesc::default()
         };
         let body = build_soft_body(&pos, &idx, &desc).unwrap();

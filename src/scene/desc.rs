@@ -106,7 +106,7 @@ pub struct ClothSheetDesc {
     pub v_axis: [f32; 3],
     /// Distance between neighbouring particles, metres.
     pub spacing: f32,
-    /// Particles along u and v (2..=64).
+    /// Particles along u and v (2..=128).
     pub resolution: [u32; 2],
     /// Pinned particles as (column, row).
     #[serde(default)]

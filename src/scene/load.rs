@@ -166,10 +166,10 @@ impl Validator<'_> {
             self.nonzero_direction(&format!("cloths[{i}].u_axis"), &c.u_axis)?;
             self.nonzero_direction(&format!("cloths[{i}].v_axis"), &c.v_axis)?;
             self.positive(&format!("cloths[{i}].spacing"), c.spacing)?;
-            if c.resolution.iter().any(|r| !(2..=64).contains(r)) {
+            if c.resolution.iter().any(|r| !(2..=128).contains(r)) {
                 return Err(self.fail(
                     format!("cloths[{i}].resolution"),
-                    "must be within 2..=64 on both axes",
+                    "must be within 2..=128 on both axes",
                 ));
             }
             if let Some(k) = c

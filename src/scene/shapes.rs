@@ -120,6 +120,39 @@ pub fn cube_grid(n: u32) -> Shape {
     shape
 }
 
+/// A UV sphere of radius 1 as modelling packages export it: `segments` columns and `rings` rows
+/// of vertices with the seam column duplicated and a full row of copies at each pole, positions
+/// from f64 sin/cos (so seam and pole copies differ by rounding). `build_soft_body` welds it.
+pub fn uv_sphere(segments: u32, rings: u32) -> Shape {
+    let (segments, rings) = (segments.max(3), rings.max(2));
+    let mut positions = Vec::with_capacity(((rings + 1) * (segments + 1)) as usize);
+    for r in 0..=rings {
+        let theta = std::f64::consts::PI * f64::from(r) / f64::from(rings);
+        for s in 0..=segments {
+            let phi = std::f64::consts::TAU * f64::from(s) / f64::from(segments);
+            positions.push(Vec3::new(
+                (theta.sin() * phi.cos()) as f32,
+                theta.cos() as f32,
+                (theta.sin() * phi.sin()) as f32,
+            ));
+        }
+    }
+    let id = |r: u32, s: u32| r * (segments + 1) + s;
+    let mut indices = Vec::new();
+    for r in 0..rings {
+        for s in 0..segments {
+            // Counter-clockwise seen from outside; the pole rows get one triangle per quad.
+            if r > 0 {
+                indices.extend([id(r, s), id(r, s + 1), id(r + 1, s)]);
+            }
+            if r + 1 < rings {
+                indices.extend([id(r, s + 1), id(r + 1, s + 1), id(r + 1, s)]);
+            }
+        }
+    }
+    Shape { positions, indices }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -135,11 +168,14 @@ mod tests {
     fn shapes_wind_outward() {
         assert!(outward(&icosphere(2)));
         assert!(outward(&cube_grid(3)));
+        assert!(outward(&uv_sphere(24, 12)));
     }
 
     #[test]
     fn counts_follow_the_subdivision() {
         assert_eq!(icosphere(2).indices.len(), 20 * 16 * 3);
         assert_eq!(cube_grid(2).positions.len(), 6 * 9);
+        // Pole rows get one triangle per quad.
+        assert_eq!(uv_sphere(24, 12).indices.len(), 24 * (2 * 12 - 2) * 3);
     }
 }
