@@ -51,28 +51,13 @@ fn run(n: u32, k: f32, mass: f32) {
         }
     }
     let ms = start.elapsed().as_secs_f64() * 1000.0 / 180.0;
+    let (mean, max) = cloth.stretch();
     let m = &cloth.mesh;
-    let (mut sum, mut count, mut max) = (0.0f64, 0u32, 0.0f32);
-    for ((&[a, b], &rest), &kind) in m
-        .springs
-        .ends
-        .iter()
-        .zip(&m.springs.rest)
-        .zip(&m.springs.kind)
-    {
-        if kind == cloth.stretch_kind.0 {
-            let l = (m.particles.pos[a as usize] - m.particles.pos[b as usize]).length();
-            let s = (l - rest).abs() / rest;
-            sum += f64::from(s);
-            count += 1;
-            max = max.max(s);
-        }
-    }
     let com =
         m.particles.pos.iter().map(|p| f64::from(p.y)).sum::<f64>() / m.particles.len() as f64;
     println!(
         "| {n} | {k:e} | {mass:.2e} | {result} | {:.2} % | {:.1} % | {com:.3} | {ms:.2} |",
-        100.0 * sum / f64::from(count.max(1)),
+        100.0 * mean,
         100.0 * max
     );
 }

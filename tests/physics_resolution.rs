@@ -28,24 +28,8 @@ fn hanging_cloth(n: u32, k: f32, particle_mass: f32) -> Cloth {
     .unwrap()
 }
 
-/// Mean relative length error of the stretch springs.
 fn mean_stretch(cloth: &Cloth) -> f32 {
-    let m = &cloth.mesh;
-    let (mut sum, mut count) = (0.0f64, 0u32);
-    for ((&[a, b], &rest), &kind) in m
-        .springs
-        .ends
-        .iter()
-        .zip(&m.springs.rest)
-        .zip(&m.springs.kind)
-    {
-        if kind == cloth.stretch_kind.0 {
-            let l = (m.particles.pos[a as usize] - m.particles.pos[b as usize]).length();
-            sum += f64::from((l - rest).abs() / rest);
-            count += 1;
-        }
-    }
-    (sum / f64::from(count)) as f32
+    cloth.stretch().0
 }
 
 fn fastest(mesh: &SpringMesh) -> f32 {

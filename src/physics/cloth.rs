@@ -3,6 +3,7 @@
 use glam::Vec3;
 
 use super::params::{finite, positive};
+use super::springs::spring_length;
 use super::{ParticleId, PhysicsError, SpringKind, SpringKindParams, SpringMesh};
 
 /// Plain data describing a cloth grid.
@@ -71,6 +72,30 @@ impl Cloth {
     /// Particle at column `i`, row `j`.
     pub fn particle(&self, i: u32, j: u32) -> ParticleId {
         ParticleId(j * self.width + i)
+    }
+
+    /// Mean and largest relative length error `|l - L0| / L0` of the stretch springs.
+    pub fn stretch(&self) -> (f32, f32) {
+        let m = &self.mesh;
+        let (mut sum, mut count, mut max) = (0.0f64, 0u32, 0.0f32);
+        for ((&[a, b], &rest), &kind) in m
+            .springs
+            .ends
+            .iter()
+            .zip(&m.springs.rest)
+            .zip(&m.springs.kind)
+        {
+            if kind == self.stretch_kind.0 {
+                let s = (spring_length(m.particles.pos[a as usize], m.particles.pos[b as usize])
+                    - rest)
+                    .abs()
+                    / rest;
+                sum += f64::from(s);
+                count += 1;
+                max = max.max(s);
+            }
+        }
+        ((sum / f64::from(count.max(1))) as f32, max)
     }
 }
 
