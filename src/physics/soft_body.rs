@@ -247,10 +247,11 @@ fn weld_key(p: Vec3, eps: f32) -> [i64; 3] {
 fn weld(placed: &[Vec3], indices: &[u32], eps: f32) -> (Vec<u32>, Vec<Vec3>, usize) {
     let mut cells: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
     let mut rep = vec![0u32; placed.len()];
+    // Exact keys have no neighbours worth searching.
+    let reach = if eps > 0.0 { 1 } else { 0 };
     for (v, &p) in placed.iter().enumerate() {
         let key = weld_key(p, eps);
         let mut best = v as u32;
-        let reach = if eps > 0.0 { 1 } else { 0 };
         for dx in -reach..=reach {
             for dy in -reach..=reach {
                 for dz in -reach..=reach {

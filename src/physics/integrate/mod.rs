@@ -277,6 +277,8 @@ pub struct Stepper {
     config: StepConfig,
     scratch: Scratch,
     cg_iterations_used: u32,
+    /// XPBD's packed springs must be rebuilt (set by `prepare` and `set_config`).
+    pack_stale: bool,
 }
 
 impl Stepper {
@@ -287,6 +289,7 @@ impl Stepper {
             config,
             scratch: Scratch::default(),
             cg_iterations_used: 0,
+            pack_stale: true,
         })
     }
 
@@ -299,6 +302,7 @@ impl Stepper {
     pub fn set_config(&mut self, config: StepConfig) -> Result<(), PhysicsError> {
         config.validate()?;
         self.config = config;
+        self.pack_stale = true;
         Ok(())
     }
 
@@ -332,6 +336,7 @@ impl Stepper {
     /// Validates what a step reads: array lengths, the springs' references when the shape changed,
     /// every kind and every inverse mass, and the explicit integrators' damping bound.
     pub(crate) fn prepare(&mut self, mesh: &SpringMesh) -> Result<(), PhysicsError> {
+        self.pack_stale = true;
         let n = mesh.particles.len();
         let p = &mesh.particles;
         if p.vel.len() != n || p.force.len() != n || p.inv_mass.len() != n {
@@ -378,8 +383,9 @@ impl Stepper {
         if self.config.integrator == Integrator::VelocityVerlet {
             verlet::prime(mesh, &self.config, &mut self.scratch);
         }
-        if self.config.integrator == Integrator::Xpbd {
+        if self.config.integrator == Integrator::Xpbd && self.pack_stale {
             xpbd::pack(mesh, &mut self.scratch, h);
+            self.pack_stale = false;
         }
         for _ in 0..self.config.substeps {
             match self.config.integrator {

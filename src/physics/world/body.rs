@@ -21,6 +21,8 @@ pub(crate) struct Deformable {
     pub start: Vec<Vec3>,
     /// Positions at the end of the last step that passed the divergence check.
     pub good: Vec<Vec3>,
+    /// The world step in which the stepper last validated the mesh (once per step is enough).
+    pub prepared_in: u64,
     /// Spacing at which static edges are sampled against this body's faces: half its shortest
     /// surface edge at rest.
     pub feature_spacing: f32,

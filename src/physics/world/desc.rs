@@ -283,6 +283,13 @@ pub enum WorldError {
         /// What the call expected.
         expected: &'static str,
     },
+    /// One body's mesh or parameters were rejected before the step moved anything.
+    Body {
+        /// The body's index ([`super::BodyHandle::index`]).
+        index: u32,
+        /// What the physics layer found.
+        error: PhysicsError,
+    },
     /// A description was inconsistent (for example a triangle index out of range).
     InvalidDesc {
         /// What is wrong, in words.
@@ -308,6 +315,7 @@ impl fmt::Display for WorldError {
             Self::UnknownBody { index } => write!(f, "no body #{index} in this world"),
             Self::WrongBodyKind { expected } => write!(f, "the body is not {expected}"),
             Self::InvalidDesc { what } => write!(f, "invalid description: {what}"),
+            Self::Body { index, error } => write!(f, "body #{index}: {error}"),
         }
     }
 }

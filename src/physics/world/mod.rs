@@ -79,6 +79,8 @@ pub struct World {
     stats: StepStats,
     divergences: u64,
     last_divergence: Option<Divergence>,
+    /// `World::step` calls so far.
+    steps: u64,
 }
 
 /// A body whose step diverged (non-finite state or runaway speed) and was put back.
@@ -106,6 +108,7 @@ impl World {
             stats: StepStats::default(),
             divergences: 0,
             last_divergence: None,
+            steps: 0,
         })
     }
 
@@ -188,6 +191,7 @@ impl World {
             pred: desc.mesh.particles.pos.clone(),
             start: desc.mesh.particles.pos.clone(),
             good: desc.mesh.particles.pos.clone(),
+            prepared_in: u64::MAX,
             feature_spacing,
             mesh: desc.mesh,
             triangles: desc.triangles,

@@ -1,10 +1,11 @@
 //! [`World::step`] and its stages.
 
-use super::body::Shape;
+use super::body::{Deformable, Shape};
 use super::contact::{solve_colliding, solve_resting};
 use super::desc::{StepStats, WorldError};
 use super::{ball, narrow, BodyHandle, Divergence, World};
 use crate::physics::integrate::check_state;
+use crate::physics::{PhysicsError, StepConfig};
 use glam::Vec3;
 
 impl World {
@@ -35,8 +36,10 @@ impl World {
         if !(dt.is_finite() && dt > 0.0 && dt <= 1.0) {
             return Err(WorldError::invalid("dt", dt, "finite, > 0 and <= 1 second"));
         }
+        self.steps = self.steps.wrapping_add(1);
         let substeps = self.config.step.substeps;
         let h = dt / substeps as f32;
+        self.prepare_awake(h)?;
         self.stats = StepStats {
             substeps,
             ..StepStats::default()
@@ -57,6 +60,22 @@ impl World {
         }
         self.check_divergence();
         self.update_sleep(dt);
+        Ok(())
+    }
+
+    /// Validates every awake deformable before anything moves, so an edited mesh fails the step
+    /// with its body named and the world untouched. Bodies woken later in the step are validated
+    /// when they are first integrated.
+    fn prepare_awake(&mut self, h: f32) -> Result<(), WorldError> {
+        let config = self.stepper_config(h);
+        for (i, b) in self.bodies.iter_mut().enumerate() {
+            if let (false, Shape::Deformable(d)) = (b.asleep, &mut b.shape) {
+                prepare(d, &config, self.steps).map_err(|error| WorldError::Body {
+                    index: i as u32,
+                    error,
+                })?;
+            }
+        }
         Ok(())
     }
 
@@ -170,10 +189,8 @@ impl World {
             let b = &mut self.bodies[i as usize];
             match &mut b.shape {
                 Shape::Deformable(d) => {
-                    if d.stepper.config() != &config {
-                        d.stepper.set_config(config)?;
-                    }
-                    d.stepper.prepare(&d.mesh)?;
+                    prepare(d, &config, self.steps)
+                        .map_err(|error| WorldError::Body { index: i, error })?;
                     d.stepper.advance(&mut d.mesh);
                     self.stats.particles_integrated += d.mesh.particles.len() as u64;
                 }
@@ -239,4 +256,17 @@ impl World {
             }
         }
     }
+}
+
+/// Gives a deformable's stepper this step's configuration and validates its mesh, once per step.
+fn prepare(d: &mut Deformable, config: &StepConfig, step: u64) -> Result<(), PhysicsError> {
+    if d.stepper.config() != config {
+        d.stepper.set_config(*config)?;
+        d.prepared_in = u64::MAX;
+    }
+    if d.prepared_in != step {
+        d.stepper.prepare(&d.mesh)?;
+        d.prepared_in = step;
+    }
+    Ok(())
 }
