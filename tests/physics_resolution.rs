@@ -119,10 +119,11 @@ fn sphere_body(segments: u32, particle_mass: f32, centre_mass: f32) -> SpringMes
         .mesh
 }
 
-/// Holds up to k/m of about 1e6 per particle. Known limit: on stiffer meshes (k/m 1e7 and up), a
-/// high-frequency kick's energy can rise several times before it decays (no explosion: see the
-/// sweep above), because XPBD turns the unconverged residual of an over-constrained mesh into
-/// velocity; more substeps or iterations remove it (docs/lab/resolution.md).
+/// Random kicks up to k/m 1e6 per particle, and the sharpest kick (neighbours pushed in opposite
+/// directions) up to 1e5. Known limit: at k/m 1e6 that sharp kick's energy rises about 3x before
+/// it decays, and several hundred times at 1e9 (never an explosion: see the sweep above), because
+/// XPBD turns the unconverged residual of an over-constrained mesh into velocity; more substeps
+/// or iterations remove it (docs/lab/resolution.md).
 #[test]
 fn damping_never_pumps_energy_into_light_heavily_connected_bodies() {
     // (mesh, what): the centre's node degree is the surface particle count.
@@ -174,6 +175,17 @@ fn damping_never_pumps_energy_into_light_heavily_connected_bodies() {
             );
         }
     }
+}
+
+#[test]
+fn the_sharpest_kick_gains_no_energy_up_to_k_over_m_1e5() {
+    let mut cloth = hanging_cloth(51, 1e3, 1e-2);
+    cloth.mesh.particles.inv_mass.fill(100.0);
+    for (i, v) in cloth.mesh.particles.vel.iter_mut().enumerate() {
+        *v = Vec3::splat(if i % 2 == 0 { 0.3 } else { -0.3 });
+    }
+    let growth = energy_growth(cloth.mesh, StepConfig::game_default(), 4.0);
+    assert!(growth <= 1.0 + 1e-4, "energy rose to {growth} x its start");
 }
 
 #[test]
@@ -303,6 +315,13 @@ fn absurd_parameters_are_refused_where_they_are_set_and_when_edited_later() {
     cloth.mesh.particles.inv_mass[5] = -1.0;
     let err = stepper.step(&mut cloth.mesh).unwrap_err();
     assert!(err.to_string().contains("particle 5"), "{err}");
+    cloth.mesh.particles.inv_mass[5] = 1e9;
+    let err = stepper.step(&mut cloth.mesh).unwrap_err();
+    assert!(err.to_string().contains("particle 5"), "{err}");
+    cloth.mesh.particles.inv_mass[5] = 100.0;
+    cloth.mesh.particles.pos[12].y = f32::NAN;
+    let err = stepper.step(&mut cloth.mesh).unwrap_err();
+    assert!(err.to_string().contains("particle 12"), "{err}");
     // Masses and scales out of range.
     let s = icosphere(1);
     for desc in [
@@ -389,4 +408,59 @@ fn unused_vertices_are_counted_not_fatal_and_a_tolerance_too_fine_is_refused() {
         Ok(b) => assert!(b.mesh.particles.len() > 24 * 11 + 3),
         Err(e) => assert!(e.to_string().contains("degenerate"), "{e}"),
     }
+}
+
+#[test]
+fn an_edited_world_body_fails_the_step_by_name_before_anything_moves() {
+    use wobble::physics::world::{DeformableDesc, Material, PlaneDesc, World, WorldConfig};
+    let mut world = World::new(WorldConfig::default()).unwrap();
+    world
+        .add_plane(&PlaneDesc {
+            normal: Vec3::Y,
+            offset: 0.0,
+            material: Material::DEFAULT,
+        })
+        .unwrap();
+    let ball = |x: f32| {
+        let s = icosphere(2);
+        let desc = SoftBodyDesc {
+            scale: 0.3,
+            translation: Vec3::new(x, 1.0, 0.0),
+            ..SoftBodyDesc::default()
+        };
+        let body = build_soft_body(&s.positions, &s.indices, &desc).unwrap();
+        DeformableDesc::soft(body, 0.02, Material::DEFAULT)
+    };
+    let _first = world.add_deformable(ball(-2.0)).unwrap();
+    let second = world.add_deformable(ball(2.0)).unwrap();
+    world.step(1.0 / 60.0).unwrap();
+    world.mesh_mut(second).unwrap().kinds[0].stiffness = f32::NAN;
+    let before = world.mesh(second).unwrap().particles.pos.clone();
+    let err = world.step(1.0 / 60.0).unwrap_err();
+    let text = err.to_string();
+    assert!(
+        text.contains(&format!("body #{}", second.index())),
+        "{text}"
+    );
+    assert!(text.contains("stiffness"), "{text}");
+    assert_eq!(world.mesh(second).unwrap().particles.pos, before);
+    world.mesh_mut(second).unwrap().kinds[0].stiffness = 400.0;
+    world.step(1.0 / 60.0).unwrap();
+    assert_eq!(world.divergences().0, 0);
+}
+
+#[test]
+fn a_pin_outside_the_cloth_grid_names_the_cell_and_the_grid() {
+    let err = build_cloth(&ClothDesc {
+        width: 10,
+        height: 10,
+        pinned: vec![(10, 0)],
+        ..ClothDesc::default()
+    })
+    .unwrap_err();
+    let text = err.to_string();
+    assert!(
+        text.contains("column 10, row 0") && text.contains("10 x 10"),
+        "{text}"
+    );
 }

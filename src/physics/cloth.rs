@@ -168,9 +168,11 @@ pub fn build_cloth(desc: &ClothDesc) -> Result<Cloth, PhysicsError> {
     }
     for &(i, j) in &desc.pinned {
         if i >= w || j >= h {
-            return Err(PhysicsError::ParticleOutOfRange {
-                index: j.saturating_mul(w).saturating_add(i),
-                count: (w * h) as usize,
+            return Err(PhysicsError::PinOutsideGrid {
+                column: i,
+                row: j,
+                width: w,
+                height: h,
             });
         }
         mesh.particles.pin(id(i, j))?;

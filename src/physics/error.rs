@@ -118,6 +118,17 @@ pub enum PhysicsError {
         /// Its speed in m/s (NaN when the state is not finite).
         speed: f32,
     },
+    /// A cloth pin names a grid cell outside the grid.
+    PinOutsideGrid {
+        /// Column given.
+        column: u32,
+        /// Row given.
+        row: u32,
+        /// Columns in the grid.
+        width: u32,
+        /// Rows in the grid.
+        height: u32,
+    },
     /// The cloth grid is too small.
     ClothTooSmall {
         /// Columns requested.
@@ -151,7 +162,7 @@ impl fmt::Display for PhysicsError {
             Self::DegenerateTriangle { triangle, reason } => match reason {
                 DegenerateReason::RepeatedVertex => write!(
                     f,
-                    "triangle {triangle} is degenerate: two of its corners are the same vertex (after welding)"
+                    "triangle {triangle} is degenerate: two of its corners are the same vertex after welding (if the mesh is fine, its weld_tolerance is too large for its smallest edges)"
                 ),
                 DegenerateReason::ZeroArea => write!(
                     f,
@@ -191,6 +202,10 @@ impl fmt::Display for PhysicsError {
                     write!(f, "the step diverged: particle {particle} reached {speed:.0} m/s; the mesh was put back where it was before the step, at rest")
                 }
             }
+            Self::PinOutsideGrid { column, row, width, height } => write!(
+                f,
+                "pinned cell (column {column}, row {row}) is outside the {width} x {height} grid (columns 0..{width}, rows 0..{height})"
+            ),
             Self::TooManySpringKinds => write!(f, "too many spring kinds (at most 65536)"),
             Self::TooManyParticles => write!(f, "too many particles (at most 2^32 - 1)"),
             Self::ClothTooSmall { width, height } => write!(

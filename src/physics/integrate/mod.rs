@@ -13,6 +13,7 @@ use std::fmt;
 use glam::Vec3;
 
 use super::params::{non_negative, positive};
+use super::particles::MIN_MASS;
 use super::springs::clamp_velocities;
 use super::{accumulate_forces, Environment, PhysicsError, SpringKindParams, SpringMesh, Springs};
 
@@ -362,20 +363,34 @@ impl Stepper {
         for k in &mesh.kinds {
             k.validate()?;
         }
+        let max_w = 1.0 / MIN_MASS;
         if let Some(particle) = p
             .inv_mass
             .iter()
-            .position(|w| !(w.is_finite() && *w >= 0.0))
+            .position(|w| !(w.is_finite() && (0.0..=max_w).contains(w)))
         {
             return Err(PhysicsError::InvalidParticle {
                 particle: particle as u32,
-                what: "inverse mass is negative or not finite",
+                what: "inverse mass is negative, not finite or above 1e6 (a mass below 1e-6 kg)",
+            });
+        }
+        if let Some(particle) = p
+            .pos
+            .iter()
+            .zip(&p.vel)
+            .position(|(x, v)| !(x.is_finite() && v.is_finite()))
+        {
+            return Err(PhysicsError::InvalidParticle {
+                particle: particle as u32,
+                what: "position or velocity is NaN or infinite before the step",
             });
         }
         check_explicit_damping(mesh, &self.config, &mut self.scratch.diag)
     }
 
-    /// The step itself, after [`Self::prepare`]; the world checks the result once per frame.
+    /// The step itself, after [`Self::prepare`] (the world prepares once per frame and advances
+    /// once per substep, so what `prepare` checked and packed is reused); the world checks the
+    /// result once per frame.
     pub(crate) fn advance(&mut self, mesh: &mut SpringMesh) {
         let h = self.config.substep_dt();
         let clamp = mesh.kinds.iter().any(|k| k.tolerance.is_some());
