@@ -28,10 +28,6 @@ fn hanging_cloth(n: u32, k: f32, particle_mass: f32) -> Cloth {
     .unwrap()
 }
 
-fn mean_stretch(cloth: &Cloth) -> f32 {
-    cloth.stretch().0
-}
-
 fn fastest(mesh: &SpringMesh) -> f32 {
     mesh.particles
         .vel
@@ -63,12 +59,14 @@ fn game_default_holds_hanging_cloths_at_every_resolution_stiffness_and_mass() {
                     ));
                 }
                 // Where the springs are stiff next to the cloth's weight (the exact hanging
-                // stretch is far below 1 %), the solve must keep them near their length.
+                // stretch is far below 1 %), the solve and the tethers must keep them near their
+                // length: under 1 % on average and 10 % at worst, at every resolution.
                 let load = n as f32 * mass * 9.81 / (k * 2.0 / (n - 1) as f32);
-                let limit = if n <= 64 { 0.01 } else { 0.03 };
-                let mean = mean_stretch(&cloth);
-                if k >= 1e4 && load < 1e-3 && mean > limit {
-                    failures.push(format!("{n}x{n} k {k} m {mass}: mean stretch {mean}"));
+                let (mean, max) = cloth.stretch();
+                if k >= 1e4 && load < 1e-3 && (mean > 0.01 || max > 0.10) {
+                    failures.push(format!(
+                        "{n}x{n} k {k} m {mass}: stretch mean {mean} max {max}"
+                    ));
                 }
             }
         }

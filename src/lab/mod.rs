@@ -1,6 +1,7 @@
 //! The integrator lab: work-precision, stability and soak measurements written as CSV, SVG and a
 //! markdown report (`cargo run --release -- lab --out docs/lab`).
 
+pub mod peers;
 mod problems;
 mod report;
 mod soak;

@@ -31,6 +31,9 @@ pub struct ClothDesc {
     pub bend: SpringKindParams,
     /// Grid coordinates `(column, row)` of pinned particles.
     pub pinned: Vec<(u32, u32)>,
+    /// Tether every particle to its 2 nearest pins at its rest distance (default true): a hanging
+    /// cloth then stretches under 10 % at any resolution instead of sagging further with every row.
+    pub tethers: bool,
 }
 
 impl Default for ClothDesc {
@@ -47,6 +50,7 @@ impl Default for ClothDesc {
             shear: SpringKindParams::new(50.0, 0.05),
             bend: SpringKindParams::new(10.0, 0.01),
             pinned: Vec::new(),
+            tethers: true,
         }
     }
 }
@@ -98,6 +102,9 @@ impl Cloth {
         ((sum / f64::from(count.max(1))) as f32, max)
     }
 }
+
+/// Tethers per particle for [`ClothDesc::tethers`]: two pins hold a cloth edge both ways.
+const TETHERS_PER_PARTICLE: usize = 2;
 
 /// Builds a cloth grid. Springs are emitted particle by particle in row-major order, so the force loop
 /// walks memory nearly sequentially.
@@ -176,6 +183,9 @@ pub fn build_cloth(desc: &ClothDesc) -> Result<Cloth, PhysicsError> {
             });
         }
         mesh.particles.pin(id(i, j))?;
+    }
+    if desc.tethers {
+        mesh.tether_to_pins(TETHERS_PER_PARTICLE);
     }
     Ok(Cloth {
         mesh,

@@ -3,6 +3,7 @@
 use glam::Vec3;
 
 use super::springs::{potential_energy, spring_length};
+use super::tether::{nearest_anchors, Tether};
 use super::{
     Environment, ParticleId, Particles, PhysicsError, SpringKind, SpringKindParams, Springs,
 };
@@ -16,6 +17,8 @@ pub struct SpringMesh {
     pub springs: Springs,
     /// Parameters per kind, indexed by [`SpringKind`].
     pub kinds: Vec<SpringKindParams>,
+    /// Long-range attachments to pinned particles (see [`SpringMesh::tether_to_pins`]).
+    pub tethers: Vec<Tether>,
 }
 
 impl SpringMesh {
@@ -95,6 +98,19 @@ impl SpringMesh {
             })?;
         *slot = params;
         Ok(())
+    }
+
+    /// Replaces the tethers: every free particle may move at most its current distance away from
+    /// each of its `per_particle` nearest pinned particles (long-range attachments, Kim et al.
+    /// 2012). Call it at rest, after pinning; cloth built with [`crate::physics::ClothDesc::tethers`]
+    /// gets 2 per particle. Keeps a hanging cloth from stretching at any resolution.
+    pub fn tether_to_pins(&mut self, per_particle: usize) {
+        let p = &self.particles;
+        let anchors: Vec<u32> = (0..p.len() as u32)
+            .filter(|&i| p.inv_mass[i as usize] == 0.0)
+            .collect();
+        self.tethers.clear();
+        nearest_anchors(&p.pos, &anchors, per_particle, &mut self.tethers);
     }
 
     /// Kinetic energy in joules.

@@ -11,6 +11,7 @@ mod particles;
 pub mod quadtree;
 mod soft_body;
 mod springs;
+mod tether;
 pub mod world;
 
 pub use cloth::{build_cloth, Cloth, ClothDesc};
@@ -23,3 +24,4 @@ pub use params::Environment;
 pub use particles::{ParticleId, Particles, MAX_MASS, MIN_MASS};
 pub use soft_body::{build_soft_body, SoftBody, SoftBodyDesc, MAX_SCALE, MIN_SCALE};
 pub use springs::{accumulate_forces, spring_length, SpringKind, SpringKindParams, Springs};
+pub use tether::Tether;

@@ -17,7 +17,10 @@ const USAGE: &str = "usage:
       the physics determinism hash (the page's wobble.physicsHash(N) must print the same);
       with --scene, the game's state hash after N steps (wobble.sceneHash(NAME, N))
   wobble render-bench [--scenes a,b] [--frames N] [--size WxH] [--steps N] [--out FILE.md]
-      GPU ms per pass and wall ms per frame of each scene, shadow volumes and shadow maps";
+      GPU ms per pass and wall ms per frame of each scene, shadow volumes and shadow maps
+  wobble peers cloth --n N --k K --substeps S --iterations I --tethers 0|1 [--runs R] [--frames F]
+  wobble peers sphere [--runs R] [--frames F]
+      one native case of the Bullet side-by-side bench as JSON (`cargo xtask peers` runs them all)";
 
 /// Runs the command line; returns the exit code.
 pub fn main() -> i32 {
@@ -28,6 +31,10 @@ pub fn main() -> i32 {
         Some("lab") => lab(&Flags::parse(&args[1..])),
         Some("hash") => hash(&Flags::parse(&args[1..])),
         Some("render-bench") => render_bench_cmd(&Flags::parse(&args[1..])),
+        Some("peers") => peers(
+            args.get(1).map(String::as_str),
+            &Flags::parse(&args[2.min(args.len())..]),
+        ),
         Some("help" | "--help" | "-h") => {
             println!("{USAGE}");
             Ok(())
@@ -170,6 +177,33 @@ fn hash(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
         Some(scene) => println!("{}", crate::app::scene_hash(scene, steps)?),
         None => println!("{:016x}", crate::physics::reference_hash_run(steps)),
     }
+    Ok(())
+}
+
+fn peers(problem: Option<&str>, flags: &Result<Flags<'_>, String>) -> Result<(), String> {
+    let flags = flags.as_ref().map_err(Clone::clone)?;
+    let runs: u32 = flags.number("runs")?.unwrap_or(3);
+    let frames: u32 = flags.number("frames")?.unwrap_or(180);
+    let json = match problem {
+        Some("cloth") => {
+            let n = flags.number("n")?.ok_or("--n is required")?;
+            let k = flags.number("k")?.ok_or("--k is required")?;
+            let setting = crate::lab::peers::PeerSetting {
+                substeps: flags.number("substeps")?.ok_or("--substeps is required")?,
+                iterations: flags
+                    .number("iterations")?
+                    .ok_or("--iterations is required")?,
+                tethers: flags
+                    .number::<u8>("tethers")?
+                    .ok_or("--tethers is required")?
+                    != 0,
+            };
+            super::peers_native::cloth(n, k, setting, runs, frames)?
+        }
+        Some("sphere") => super::peers_native::sphere(runs, frames)?,
+        _ => return Err(format!("peers: expected `cloth` or `sphere`\n{USAGE}")),
+    };
+    println!("{json}");
     Ok(())
 }
 

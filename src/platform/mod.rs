@@ -1,14 +1,19 @@
 //! Platform shells. All `cfg(target_arch = "wasm32")` code of the crate lives here.
 //!
 //! - `web` (wasm32): the wasm-bindgen API the page's JavaScript drives.
+//! - `web_peers` (wasm32): the peer bench's problems for `web/bench/peers.mjs`.
 //! - [`headless`] (native): offscreen capture, image comparison, and the command line.
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod headless;
+#[cfg(not(target_arch = "wasm32"))]
+mod peers_native;
 #[cfg(target_arch = "wasm32")]
 mod web;
+#[cfg(target_arch = "wasm32")]
+mod web_peers;
 
 /// Entry point of the `wobble` binary; returns the process exit code.
 #[cfg(not(target_arch = "wasm32"))]

@@ -111,6 +111,11 @@ pub struct ClothSheetDesc {
     /// Pinned particles as (column, row).
     #[serde(default)]
     pub pinned: Vec<[u32; 2]>,
+    /// Tether every particle to its two nearest pins at its rest distance, so the sheet hangs
+    /// without stretching at any resolution (default false: the scene cloth's springs are soft and
+    /// meant to stretch and drape).
+    #[serde(default)]
+    pub tethers: bool,
     /// sRGB colour.
     pub color: [f32; 3],
     /// How normals are computed (smooth uses the grid directly).

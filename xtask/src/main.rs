@@ -16,7 +16,10 @@ const USAGE: &str = "usage: cargo xtask <command>
                                  cargo test, the wasm build and the browser tests
   serve [--port N]               serve the repository root without building
   lab [--quick]                  run the physics accuracy lab into docs/lab
-  bench                          run the criterion benchmarks";
+  bench [--springs-only]         the criterion benchmarks, then spring evaluations per second
+                                 native and in node's wasm with and without SIMD (docs/springs.md)
+  peers [--sizes 32,64,128]      Wobble next to Bullet (ammo.js) in node, Chromium and native
+                                 into docs/peers.md (about 10 minutes)";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -32,7 +35,8 @@ fn main() -> ExitCode {
         (Some("serve"), Ok(port)) => serve::serve_forever(&repo_root(), port),
         (Some("test"), _) => test::run(flag("--update-references")),
         (Some("lab"), _) => lab(flag("--quick")),
-        (Some("bench"), _) => command::run(command::cargo().args(["bench", "-p", "wobble"])),
+        (Some("peers"), _) => peers(option_value(&args, "--sizes").unwrap_or("32,64,128")),
+        (Some("bench"), _) => bench(flag("--springs-only")),
         (Some("help" | "--help" | "-h") | None, _) => {
             println!("{USAGE}");
             Ok(())
@@ -46,6 +50,52 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// Criterion, then the spring-rate bench of `web/bench/springs.mjs` over native and both wasm builds.
+fn bench(springs_only: bool) -> Result<(), String> {
+    let root = repo_root();
+    if !springs_only {
+        command::run(command::cargo().args(["bench", "-p", "wobble"]))?;
+    }
+    setup::ensure_wasm_tools(&root)?;
+    setup::ensure_npm(&root)?;
+    wasm::build(&root)?;
+    wasm::build_scalar(&root)?;
+    command::run(command::cargo().args(["build", "--release", "-p", "wobble", "--bin", "wobble"]))?;
+    let mut node = std::process::Command::new("node");
+    node.current_dir(&root).args([
+        "web/bench/springs.mjs",
+        "--native",
+        "target/release/wobble",
+        "--out",
+        "docs/springs.md",
+    ]);
+    command::run(&mut node)
+}
+
+/// Builds the release wasm and native binary, serves the repository and runs the node harness.
+fn peers(sizes: &str) -> Result<(), String> {
+    let root = repo_root();
+    setup::ensure_system_packages()?;
+    setup::ensure_wasm_tools(&root)?;
+    setup::ensure_npm(&root)?;
+    wasm::build(&root)?;
+    command::run(command::cargo().args(["build", "--release", "-p", "wobble", "--bin", "wobble"]))?;
+    let server = serve::start(&root, 0)?;
+    let mut node = std::process::Command::new("node");
+    node.current_dir(&root).args([
+        "web/bench/run.mjs",
+        "--native",
+        "target/release/wobble",
+        "--url",
+        &format!("http://127.0.0.1:{}/", server.port),
+        "--out",
+        "docs/peers.md",
+        "--sizes",
+        sizes,
+    ]);
+    command::run(&mut node)
 }
 
 fn option_value<'a>(args: &'a [String], name: &str) -> Option<&'a str> {

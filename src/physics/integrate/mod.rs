@@ -10,11 +10,12 @@ mod xpbd;
 
 use std::fmt;
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 use super::params::{non_negative, positive};
 use super::particles::MIN_MASS;
 use super::springs::clamp_velocities;
+use super::tether;
 use super::{accumulate_forces, Environment, PhysicsError, SpringKindParams, SpringMesh, Springs};
 
 /// The integration scheme, selectable at run time.
@@ -223,9 +224,16 @@ pub(crate) struct Scratch {
     pub(crate) dir: Vec<Vec3>,
     pub(crate) coef: Vec<[f32; 3]>,
     pub(crate) lambda: Vec<f32>,
-    /// XPBD: springs in solve order, and their packed copy for the current step.
-    pub(crate) order: Vec<u32>,
-    pub(crate) packed: Vec<xpbd::Packed>,
+    /// XPBD: position and substep displacement of each particle as SIMD-width vectors.
+    pub(crate) xd: Vec<[Vec3A; 2]>,
+    /// XPBD: the solve order, its batches and tail packed for the current step, and the
+    /// batches' multipliers (the tail's are `lambda`).
+    pub(crate) layout: xpbd::Layout,
+    pub(crate) batches: Vec<xpbd::Batch>,
+    pub(crate) tail: Vec<xpbd::Packed>,
+    pub(crate) lambda4: Vec<wide::f32x4>,
+    /// XPBD: per kind, compliance, damping and one-sidedness for this step (None: inactive).
+    pub(crate) kind_consts: Vec<Option<(f32, f32, bool)>>,
     /// Positions before the step, restored when it diverges.
     pub(crate) good: Vec<Vec3>,
 }
@@ -256,7 +264,7 @@ impl Scratch {
         self.dir.resize(m, Vec3::ZERO);
         self.coef.resize(m, [0.0; 3]);
         self.lambda.resize(m, 0.0);
-        self.packed.resize(m, xpbd::Packed::default());
+        self.kind_consts.reserve(k);
         (self.particles, self.springs, self.kinds) = (n, m, k);
         true
     }
@@ -358,11 +366,12 @@ impl Stepper {
                 self.scratch.particles = usize::MAX;
                 return Err(e);
             }
-            xpbd::colour_order(mesh, &mut self.scratch.order);
+            xpbd::layout(mesh, &mut self.scratch);
         }
         for k in &mesh.kinds {
             k.validate()?;
         }
+        tether::validate(&mesh.tethers, n)?;
         let max_w = 1.0 / MIN_MASS;
         if let Some(particle) = p
             .inv_mass
@@ -491,9 +500,13 @@ pub(crate) fn check_state(mesh: &SpringMesh, runaway_speed: f32) -> Result<(), P
     Ok(())
 }
 
-/// Applies the seed's clamp and the speed cap after a substep.
+/// Applies the tethers, the seed's clamp and the speed cap after a substep.
 fn finish_substep(mesh: &mut SpringMesh, config: &StepConfig, clamp: bool) {
     let p = &mut mesh.particles;
+    // XPBD projects its tethers inside the solve, where the velocity follows from the correction.
+    if config.integrator != Integrator::Xpbd {
+        tether::project_velocity(&mesh.tethers, &mut p.pos, &mut p.vel, &p.inv_mass);
+    }
     if clamp {
         clamp_velocities(&mesh.springs, &mesh.kinds, &p.pos, &mut p.vel, &p.inv_mass);
     }

@@ -6,14 +6,50 @@
 //! particles or a soft body's heavily connected centre explodes); a forward sweep followed by a
 //! backward one has real eigenvalues in [0, 1), so the product stays below 1 at any stiffness,
 //! mass and node degree.
+//!
+//! Speed: springs are greedily coloured so that no two springs of one colour share a particle,
+//! then solved four of a colour at a time in SIMD lanes (`wide::f32x4`: SSE2 natively, simd128 in
+//! the browser, plain arrays elsewhere, the same IEEE operations everywhere, so every build takes
+//! the same path bit for bit). Springs left without a colour are solved one by one after them.
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
+use wide::f32x4;
 
 use super::{Scratch, StepConfig};
+use crate::physics::tether;
 use crate::physics::SpringMesh;
 
-/// A spring as the solver reads it, in solve order, with everything constant over a step
+/// Springs per SIMD batch.
+const LANES: usize = 4;
+/// Colours tried before a spring goes to the one-by-one tail.
+const COLOURS: usize = 64;
+/// Lane marker for padding (its spring index).
+const PAD: u32 = u32::MAX;
+
+/// Which spring each lane of each batch solves (`PAD` for padding) and the uncoloured tail, in
+/// solve order; built when the mesh's shape changes.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Layout {
+    batches: Vec<[u32; LANES]>,
+    tail: Vec<u32>,
+}
+
+/// Four springs of one colour as the solver reads them, everything constant over a step
 /// precomputed: ends, rest length, end weights, compliance, damping and the update's denominator.
+/// Padding and inactive springs have zero weights and denominator.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct Batch {
+    a: [u32; LANES],
+    b: [u32; LANES],
+    rest: f32x4,
+    wa: f32x4,
+    wb: f32x4,
+    alpha: f32x4,
+    gamma: f32x4,
+    inv_denom: f32x4,
+}
+
+/// One spring in the same terms, for the tail.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub(crate) struct Packed {
     a: u32,
@@ -26,79 +62,120 @@ pub(crate) struct Packed {
     inv_denom: f32,
 }
 
-/// Spring order for the solve: greedy colouring so that neighbouring springs in memory rarely
-/// share a particle (the CPU overlaps them instead of waiting on the previous write). Springs that
-/// find no colour among the first 64 keep their relative order at the end.
-pub(crate) fn colour_order(mesh: &SpringMesh, order: &mut Vec<u32>) {
+/// Springs coloured together: a block this size touches a few hundred particles, which stay in
+/// the L1 cache while its colours are solved one after another.
+const BLOCK: usize = 1024;
+
+/// Greedy colouring of each block of consecutive springs (the builders emit springs near each
+/// other in memory, so a block is a patch of the mesh), batches of four per colour, and the step's
+/// buffers sized to match.
+pub(crate) fn layout(mesh: &SpringMesh, s: &mut Scratch) {
     let n = mesh.particles.len();
+    let ends = &mesh.springs.ends;
     let mut used = vec![0u64; n];
-    let mut colour = vec![u8::MAX; mesh.springs.len()];
-    let mut counts = [0u32; 65];
-    for (i, &[a, b]) in mesh.springs.ends.iter().enumerate() {
-        let (a, b) = (a as usize, b as usize);
-        let free = !(used[a] | used[b]);
-        let c = free.trailing_zeros();
-        if c < 64 {
-            used[a] |= 1 << c;
-            used[b] |= 1 << c;
-            colour[i] = c as u8;
-            counts[c as usize] += 1;
-        } else {
-            counts[64] += 1;
+    let mut by_colour: Vec<Vec<u32>> = vec![Vec::new(); COLOURS];
+    let l = &mut s.layout;
+    l.batches.clear();
+    l.tail.clear();
+    for start in (0..ends.len()).step_by(BLOCK) {
+        let block = start..(start + BLOCK).min(ends.len());
+        for i in block.clone() {
+            let [a, b] = ends[i].map(|e| e as usize);
+            let c = (!(used[a] | used[b])).trailing_zeros() as usize;
+            if c < COLOURS {
+                used[a] |= 1 << c;
+                used[b] |= 1 << c;
+                by_colour[c].push(i as u32);
+            } else {
+                l.tail.push(i as u32);
+            }
+        }
+        for group in &mut by_colour {
+            for chunk in group.chunks(LANES) {
+                let mut lanes = [PAD; LANES];
+                lanes[..chunk.len()].copy_from_slice(chunk);
+                l.batches.push(lanes);
+            }
+            group.clear();
+        }
+        for i in block {
+            for e in ends[i] {
+                used[e as usize] = 0;
+            }
         }
     }
-    let mut start = [0u32; 65];
-    let mut sum = 0;
-    for (s, &c) in start.iter_mut().zip(&counts) {
-        *s = sum;
-        sum += c;
+    s.batches.resize(l.batches.len(), Batch::default());
+    s.lambda4.resize(l.batches.len(), f32x4::ZERO);
+    s.tail.resize(l.tail.len(), Packed::default());
+    // One spare entry: padding lanes point at it.
+    s.xd.resize(n + 1, [Vec3A::ZERO; 2]);
+}
+
+/// Fills the batches and the tail with the springs' constants for substeps of `h` (once per step,
+/// so edits between steps are honoured). Inactive springs (zero stiffness or both ends fixed) get
+/// zero weights and move nothing.
+pub(crate) fn pack(mesh: &SpringMesh, s: &mut Scratch, h: f32) {
+    // Per kind: alpha~ = 1 / (k h^2) and gamma = alpha~ b h (None when inactive).
+    s.kind_consts.clear();
+    s.kind_consts.extend(mesh.kinds.iter().map(|k| {
+        let alpha = 1.0 / (k.stiffness * h * h);
+        (k.stiffness > 0.0).then_some((alpha, alpha * (k.damping * h), k.one_sided))
+    }));
+    let consts = &s.kind_consts;
+    let pad = mesh.particles.len() as u32;
+    for (batch, lanes) in s.batches.iter_mut().zip(&s.layout.batches) {
+        let p = lanes.map(|i| match i {
+            PAD => Packed {
+                a: pad,
+                b: pad,
+                ..Packed::default()
+            },
+            i => packed(mesh, consts, i as usize),
+        });
+        *batch = Batch {
+            a: p.map(|p| p.a),
+            b: p.map(|p| p.b),
+            rest: f32x4::from_array(p.map(|p| p.rest)),
+            wa: f32x4::from_array(p.map(|p| p.wa)),
+            wb: f32x4::from_array(p.map(|p| p.wb)),
+            alpha: f32x4::from_array(p.map(|p| p.alpha)),
+            gamma: f32x4::from_array(p.map(|p| p.gamma)),
+            inv_denom: f32x4::from_array(p.map(|p| p.inv_denom)),
+        };
     }
-    order.clear();
-    order.resize(mesh.springs.len(), 0);
-    for (i, &c) in colour.iter().enumerate() {
-        let slot = &mut start[usize::from(c.min(64))];
-        order[*slot as usize] = i as u32;
-        *slot += 1;
+    for (t, &i) in s.tail.iter_mut().zip(&s.layout.tail) {
+        *t = packed(mesh, consts, i as usize);
     }
 }
 
-/// Copies the springs into solve order with their constants for substeps of `h` (once per step, so
-/// edits between steps are honoured). Inactive springs (zero stiffness or both ends fixed) get zero
-/// weights and move nothing.
-pub(crate) fn pack(mesh: &SpringMesh, s: &mut Scratch, h: f32) {
+#[inline]
+fn packed(mesh: &SpringMesh, consts: &[Option<(f32, f32, bool)>], i: usize) -> Packed {
     let sp = &mesh.springs;
     let w = &mesh.particles.inv_mass;
-    for (p, &i) in s.packed.iter_mut().zip(&s.order) {
-        let i = i as usize;
-        let [a, b] = sp.ends[i];
-        let kind = mesh.kinds.get(usize::from(sp.kind[i]));
-        *p = Packed {
-            a,
-            b,
-            ..Packed::default()
-        };
-        let Some(k) = kind.filter(|k| k.stiffness > 0.0) else {
-            continue;
-        };
-        // alpha~ = 1 / (k h^2), gamma = alpha~ b h.
-        let alpha = 1.0 / (k.stiffness * h * h);
-        let gamma = alpha * (k.damping * h);
-        let wa = if k.one_sided { 0.0 } else { w[a as usize] };
-        let wb = w[b as usize];
-        let wsum = wa + wb;
-        if wsum <= 0.0 {
-            continue;
-        }
-        *p = Packed {
-            a,
-            b,
-            rest: sp.rest[i],
-            wa,
-            wb,
-            alpha,
-            gamma,
-            inv_denom: 1.0 / ((1.0 + gamma) * wsum + alpha),
-        };
+    let [a, b] = sp.ends[i];
+    let idle = Packed {
+        a,
+        b,
+        ..Packed::default()
+    };
+    let Some(&Some((alpha, gamma, one_sided))) = consts.get(usize::from(sp.kind[i])) else {
+        return idle;
+    };
+    let wa = if one_sided { 0.0 } else { w[a as usize] };
+    let wb = w[b as usize];
+    let wsum = wa + wb;
+    if wsum <= 0.0 {
+        return idle;
+    }
+    Packed {
+        a,
+        b,
+        rest: sp.rest[i],
+        wa,
+        wb,
+        alpha,
+        gamma,
+        inv_denom: 1.0 / ((1.0 + gamma) * wsum + alpha),
     }
 }
 
@@ -113,60 +190,118 @@ pub(crate) fn pack(mesh: &SpringMesh, s: &mut Scratch, h: f32) {
 pub(super) fn substep(mesh: &mut SpringMesh, config: &StepConfig, s: &mut Scratch, h: f32) {
     let p = &mut mesh.particles;
     let (g, c) = (config.environment.gravity, config.environment.air_drag);
-    // Predict. `disp` holds the displacement over the substep (prediction plus corrections), so the
-    // new velocity is `disp / h` rather than `(x - x_prev) / h`, which would cancel
-    // catastrophically in f32 far from the origin.
-    for (((x, v), d), &w) in p
-        .pos
+    // Predict into `xd`: per particle its position and its displacement over the substep
+    // (prediction plus corrections), side by side as 16-byte vectors so that a spring's end is one
+    // 32-byte read and each vector one SIMD register. The new velocity is `disp / h` rather than
+    // `(x - x_prev) / h`, which would cancel catastrophically in f32 far from the origin.
+    let xd = &mut s.xd;
+    for (((xd, x), v), &w) in xd
         .iter_mut()
+        .zip(&p.pos)
         .zip(p.vel.iter_mut())
-        .zip(s.sx.iter_mut())
         .zip(&p.inv_mass)
     {
         if w > 0.0 {
             // Drag implicitly, so no rate overshoots.
             *v = (*v + g * h) * (1.0 / (1.0 + c * h));
         }
-        *d = *v * h;
-        *x += *d;
+        let d = *v * h;
+        *xd = [(*x + d).into(), d.into()];
     }
     p.force.fill(Vec3::ZERO);
-    s.lambda.fill(0.0);
-    let (pos, disp) = (&mut p.pos, &mut s.sx);
+    s.lambda4.fill(f32x4::ZERO);
+    let tail_lambda = &mut s.lambda[..s.tail.len()];
+    tail_lambda.fill(0.0);
     for _ in 0..config.xpbd_iterations {
-        for (sp, lambda) in s.packed.iter().zip(s.lambda.iter_mut()) {
-            project(sp, lambda, pos, disp);
+        for (batch, lambda) in s.batches.iter().zip(s.lambda4.iter_mut()) {
+            project4(batch, lambda, xd);
         }
-        for (sp, lambda) in s.packed.iter().zip(s.lambda.iter_mut()).rev() {
-            project(sp, lambda, pos, disp);
+        for (sp, lambda) in s.tail.iter().zip(tail_lambda.iter_mut()) {
+            project(sp, lambda, xd);
+        }
+        for (sp, lambda) in s.tail.iter().zip(tail_lambda.iter_mut()).rev() {
+            project(sp, lambda, xd);
+        }
+        for (batch, lambda) in s.batches.iter().zip(s.lambda4.iter_mut()).rev() {
+            project4(batch, lambda, xd);
         }
     }
+    tether::project(&mesh.tethers, xd, &p.inv_mass);
     let inv_h = 1.0 / h;
-    for ((v, &d), &w) in p.vel.iter_mut().zip(&s.sx).zip(&p.inv_mass) {
+    for (((x, v), &[xa, d]), &w) in p
+        .pos
+        .iter_mut()
+        .zip(p.vel.iter_mut())
+        .zip(xd.iter())
+        .zip(&p.inv_mass)
+    {
+        *x = xa.into();
         // Pinned particles keep their (kinematic) velocity exactly.
         if w > 0.0 {
-            *v = d * inv_h;
+            *v = Vec3::from(d) * inv_h;
         }
     }
 }
 
+/// Projects four springs that share no particle, one per lane: the same update as [`project`].
+/// Ends are loaded as whole vectors and transposed to lanes (and back) with 4x4 shuffles.
+#[inline(always)]
+fn project4(sp: &Batch, lambda: &mut f32x4, xd: &mut [[Vec3A; 2]]) {
+    let ends_a = sp.a.map(|i| xd[i as usize]);
+    let ends_b = sp.b.map(|i| xd[i as usize]);
+    let [dx, dy, dz, _] =
+        f32x4::transpose(std::array::from_fn(|i| simd(ends_b[i][0] - ends_a[i][0])));
+    let [vx, vy, vz, _] =
+        f32x4::transpose(std::array::from_fn(|i| simd(ends_b[i][1] - ends_a[i][1])));
+    let l2 = dx * dx + dy * dy + dz * dz;
+    let active = l2.simd_gt(f32x4::ZERO) & sp.inv_denom.simd_gt(f32x4::ZERO);
+    let l = l2.sqrt();
+    let inv_l = active.select(f32x4::ONE / l, f32x4::ZERO);
+    let (nx, ny, nz) = (dx * inv_l, dy * inv_l, dz * inv_l);
+    let rate = nx * vx + ny * vy + nz * vz;
+    let dl = (sp.rest - l - sp.alpha * *lambda - sp.gamma * rate) * sp.inv_denom;
+    let dl = active.select(dl, f32x4::ZERO);
+    *lambda += dl;
+    let (sb, sa) = (sp.wb * dl, sp.wa * dl);
+    let cb = f32x4::transpose([nx * sb, ny * sb, nz * sb, f32x4::ZERO]);
+    let ca = f32x4::transpose([nx * sa, ny * sa, nz * sa, f32x4::ZERO]);
+    for i in 0..LANES {
+        let (cb, ca) = (vector(cb[i]), vector(ca[i]));
+        let ([xa, da], [xb, db]) = (ends_a[i], ends_b[i]);
+        xd[sp.b[i] as usize] = [xb + cb, db + cb];
+        xd[sp.a[i] as usize] = [xa - ca, da - ca];
+    }
+}
+
+/// A vector as one SIMD value (lanes x, y, z, 0).
+#[inline(always)]
+fn simd(v: Vec3A) -> f32x4 {
+    f32x4::from_array([v.x, v.y, v.z, 0.0])
+}
+
+/// Lanes x, y, z of a SIMD value as a vector.
+#[inline(always)]
+fn vector(v: f32x4) -> Vec3A {
+    let [x, y, z, _] = v.to_array();
+    Vec3A::new(x, y, z)
+}
+
 /// Projects one spring: the XPBD update of its multiplier and both ends.
 #[inline(always)]
-fn project(sp: &Packed, lambda: &mut f32, pos: &mut [Vec3], disp: &mut [Vec3]) {
+fn project(sp: &Packed, lambda: &mut f32, xd: &mut [[Vec3A; 2]]) {
     let (a, b) = (sp.a as usize, sp.b as usize);
-    let d = pos[b] - pos[a];
+    let ([xa, da], [xb, db]) = (xd[a], xd[b]);
+    let d = xb - xa;
     let l2 = d.dot(d);
     if l2 <= 0.0 || sp.inv_denom == 0.0 {
         return;
     }
     let l = l2.sqrt();
     let n = d * (1.0 / l);
-    let rate = n.dot(disp[b] - disp[a]);
+    let rate = n.dot(db - da);
     let dl = (sp.rest - l - sp.alpha * *lambda - sp.gamma * rate) * sp.inv_denom;
     *lambda += dl;
     let (cb, ca) = (n * (sp.wb * dl), n * (sp.wa * dl));
-    pos[b] += cb;
-    disp[b] += cb;
-    pos[a] -= ca;
-    disp[a] -= ca;
+    xd[b] = [xb + cb, db + cb];
+    xd[a] = [xa - ca, da - ca];
 }

@@ -1,0 +1,190 @@
+//! The problems of the side-by-side bench with Bullet (`cargo xtask peers`, `docs/peers.md`):
+//! a hanging cloth and a soft sphere dropped on the ground, built the same way natively and in
+//! wasm so the JavaScript harness and the native run time identical code.
+
+use glam::Vec3;
+
+use crate::physics::world::{BodyHandle, DeformableDesc, Material, PlaneDesc, World, WorldConfig};
+use crate::physics::{
+    build_cloth, build_soft_body, Cloth, ClothDesc, Integrator, PhysicsError, SoftBodyDesc,
+    SpringKindParams, StepConfig, Stepper,
+};
+use crate::scene::shapes::icosphere;
+
+/// Side of the peer cloth in metres, its total mass in kg and its pins' height.
+pub const CLOTH_SIZE: f32 = 2.0;
+/// Total mass of the peer cloth in kg.
+pub const CLOTH_MASS: f32 = 1.0;
+/// Height of the pinned edge in metres.
+pub const CLOTH_HEIGHT: f32 = 2.0;
+
+/// How Wobble steps a peer problem.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeerSetting {
+    /// XPBD substeps per 1/60 s frame.
+    pub substeps: u32,
+    /// Symmetric sweeps per substep.
+    pub iterations: u32,
+    /// Long-range attachments to the pins.
+    pub tethers: bool,
+}
+
+/// The 2 m, 1 kg cloth of `n x n` particles, horizontal at 2 m, pinned at the two corners of one
+/// edge: stretch `k`, shear `0.5 k`, bend `0.1 k`, damping 0.05 on each.
+pub struct PeerCloth {
+    cloth: Cloth,
+    stepper: Stepper,
+    setting: PeerSetting,
+}
+
+impl PeerCloth {
+    /// Builds the cloth and its stepper (1/60 s frames).
+    pub fn new(n: u32, k: f32, setting: PeerSetting) -> Result<Self, PhysicsError> {
+        let spring = |k| SpringKindParams::new(k, 0.05);
+        let cloth = build_cloth(&ClothDesc {
+            width: n,
+            height: n,
+            spacing: CLOTH_SIZE / n.saturating_sub(1).max(1) as f32,
+            origin: Vec3::new(-0.5 * CLOTH_SIZE, CLOTH_HEIGHT, -0.5 * CLOTH_SIZE),
+            particle_mass: CLOTH_MASS / (n * n) as f32,
+            stretch: spring(k),
+            shear: spring(0.5 * k),
+            bend: spring(0.1 * k),
+            pinned: vec![(0, 0), (n.saturating_sub(1), 0)],
+            tethers: setting.tethers,
+            ..ClothDesc::default()
+        })?;
+        let stepper = Stepper::new(StepConfig {
+            substeps: setting.substeps,
+            xpbd_iterations: setting.iterations,
+            ..StepConfig::new(Integrator::Xpbd, 1.0 / 60.0)
+        })?;
+        Ok(Self {
+            cloth,
+            stepper,
+            setting,
+        })
+    }
+
+    /// One 1/60 s frame.
+    pub fn step(&mut self) -> Result<(), PhysicsError> {
+        self.stepper.step(&mut self.cloth.mesh)
+    }
+
+    /// Mean height of the particles in metres (the motion the bench compares).
+    pub fn centre_height(&self) -> f32 {
+        let pos = &self.cloth.mesh.particles.pos;
+        (pos.iter().map(|p| f64::from(p.y)).sum::<f64>() / pos.len().max(1) as f64) as f32
+    }
+
+    /// Mean and largest structural stretch.
+    pub fn stretch(&self) -> (f32, f32) {
+        self.cloth.stretch()
+    }
+
+    /// Spring projections per frame: springs x substeps x iterations x 2 sweeps.
+    pub fn spring_evaluations_per_frame(&self) -> f64 {
+        let s = self.setting;
+        self.cloth.mesh.springs.len() as f64 * f64::from(s.substeps * s.iterations * 2)
+    }
+
+    /// Whether every particle is still finite.
+    pub fn is_finite(&self) -> bool {
+        self.cloth.mesh.is_finite()
+    }
+}
+
+/// A 0.5 m-radius soft sphere (icosphere, 642 surface particles and a centre, 1 kg) dropped from
+/// 1 m onto a ground plane under the game default.
+pub struct PeerSphere {
+    world: World,
+    body: BodyHandle,
+    rest_volume: f32,
+}
+
+/// Radius of the peer sphere in metres.
+pub const SPHERE_RADIUS: f32 = 0.5;
+/// Height of the peer sphere's centre at the start, in metres.
+pub const SPHERE_HEIGHT: f32 = 1.5;
+
+impl PeerSphere {
+    /// Builds the world: ground at y = 0, the sphere above it.
+    pub fn new() -> Result<Self, String> {
+        let shape = icosphere(3);
+        let n = shape.positions.len() as f32;
+        let desc = SoftBodyDesc {
+            particle_mass: 0.9 / n,
+            centre_mass: 0.1,
+            surface: SpringKindParams::new(2000.0, 0.5),
+            diagonal: SpringKindParams::new(2000.0, 0.5),
+            volume: SpringKindParams::new(1000.0, 0.5),
+            scale: SPHERE_RADIUS,
+            translation: Vec3::new(0.0, SPHERE_HEIGHT, 0.0),
+            ..SoftBodyDesc::default()
+        };
+        let body =
+            build_soft_body(&shape.positions, &shape.indices, &desc).map_err(|e| e.to_string())?;
+        let mut world = World::new(WorldConfig {
+            sleep_time: None,
+            ..WorldConfig::default()
+        })
+        .map_err(|e| e.to_string())?;
+        world
+            .add_plane(&PlaneDesc {
+                normal: Vec3::Y,
+                offset: 0.0,
+                material: Material::DEFAULT,
+            })
+            .map_err(|e| e.to_string())?;
+        let body = world
+            .add_deformable(DeformableDesc::soft(body, 0.01, Material::DEFAULT))
+            .map_err(|e| e.to_string())?;
+        let mut sphere = Self {
+            world,
+            body,
+            rest_volume: 0.0,
+        };
+        sphere.rest_volume = sphere.volume();
+        Ok(sphere)
+    }
+
+    /// One 1/60 s frame.
+    pub fn step(&mut self) -> Result<(), String> {
+        self.world.step(1.0 / 60.0).map_err(|e| e.to_string())
+    }
+
+    /// Enclosed volume over the volume at rest.
+    pub fn volume_ratio(&self) -> f32 {
+        self.volume() / self.rest_volume
+    }
+
+    /// Height of the centre particle in metres.
+    pub fn centre_height(&self) -> f32 {
+        // The builder puts the centre particle last.
+        self.world
+            .mesh(self.body)
+            .ok()
+            .and_then(|m| m.particles.pos.last())
+            .map_or(f32::NAN, |p| p.y)
+    }
+
+    fn volume(&self) -> f32 {
+        let (Ok(mesh), Ok(tris)) = (self.world.mesh(self.body), self.world.triangles(self.body))
+        else {
+            return f32::NAN;
+        };
+        let pos = &mesh.particles.pos;
+        let v: f64 = tris
+            .iter()
+            .map(|&[a, b, c]| {
+                let (a, b, c) = (
+                    pos[a as usize].as_dvec3(),
+                    pos[b as usize].as_dvec3(),
+                    pos[c as usize].as_dvec3(),
+                );
+                a.dot(b.cross(c))
+            })
+            .sum();
+        (v / 6.0) as f32
+    }
+}

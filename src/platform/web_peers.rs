@@ -1,0 +1,90 @@
+//! The peer bench's problems for JavaScript (`web/bench/peers.mjs` times them next to ammo.js).
+
+use crate::lab::peers::{PeerCloth, PeerSetting, PeerSphere};
+use wasm_bindgen::prelude::*;
+
+/// The hanging peer cloth (see [`PeerCloth`]).
+#[wasm_bindgen(js_name = PeerCloth)]
+pub struct PeerClothJs(PeerCloth);
+
+#[wasm_bindgen(js_class = PeerCloth)]
+impl PeerClothJs {
+    /// `n x n` particles, stretch stiffness `k`, XPBD `substeps` x `iterations`, with or without
+    /// tethers.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        n: u32,
+        k: f32,
+        substeps: u32,
+        iterations: u32,
+        tethers: bool,
+    ) -> Result<PeerClothJs, JsError> {
+        let setting = PeerSetting {
+            substeps,
+            iterations,
+            tethers,
+        };
+        PeerCloth::new(n, k, setting)
+            .map(Self)
+            .map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// One 1/60 s frame; false when the step diverged (and was undone).
+    pub fn step(&mut self) -> bool {
+        self.0.step().is_ok()
+    }
+
+    /// Mean particle height in metres.
+    #[wasm_bindgen(js_name = centreHeight)]
+    pub fn centre_height(&self) -> f32 {
+        self.0.centre_height()
+    }
+
+    /// Spring projections per frame (springs x substeps x iterations x 2 sweeps).
+    #[wasm_bindgen(js_name = springEvaluationsPerFrame)]
+    pub fn spring_evaluations_per_frame(&self) -> f64 {
+        self.0.spring_evaluations_per_frame()
+    }
+
+    /// Mean structural stretch.
+    #[wasm_bindgen(js_name = meanStretch)]
+    pub fn mean_stretch(&self) -> f32 {
+        self.0.stretch().0
+    }
+
+    /// Largest structural stretch.
+    #[wasm_bindgen(js_name = maxStretch)]
+    pub fn max_stretch(&self) -> f32 {
+        self.0.stretch().1
+    }
+}
+
+/// The dropped peer sphere (see [`PeerSphere`]).
+#[wasm_bindgen(js_name = PeerSphere)]
+pub struct PeerSphereJs(PeerSphere);
+
+#[wasm_bindgen(js_class = PeerSphere)]
+impl PeerSphereJs {
+    /// The sphere above the ground, under the game default.
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> Result<PeerSphereJs, JsError> {
+        PeerSphere::new().map(Self).map_err(|e| JsError::new(&e))
+    }
+
+    /// One 1/60 s frame; false on an error.
+    pub fn step(&mut self) -> bool {
+        self.0.step().is_ok()
+    }
+
+    /// Enclosed volume over its rest volume.
+    #[wasm_bindgen(js_name = volumeRatio)]
+    pub fn volume_ratio(&self) -> f32 {
+        self.0.volume_ratio()
+    }
+
+    /// Height of the centre particle in metres.
+    #[wasm_bindgen(js_name = centreHeight)]
+    pub fn centre_height(&self) -> f32 {
+        self.0.centre_height()
+    }
+}

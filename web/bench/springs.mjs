@@ -1,0 +1,75 @@
+// Spring evaluations (XPBD projections) per second on the peer cloth under the game default,
+// native and in node's wasm with and without SIMD; part of `cargo xtask bench`. Usage:
+//   node web/bench/springs.mjs --native target/release/wobble --out docs/springs.md
+import { readFileSync, writeFileSync } from 'node:fs';
+import { execFileSync } from 'node:child_process';
+import os from 'node:os';
+
+const arg = (name, fallback) => {
+  const i = process.argv.indexOf(`--${name}`);
+  return i > 0 ? process.argv[i + 1] : fallback;
+};
+const out = arg('out', 'docs/springs.md');
+const nativeBin = arg('native', 'target/release/wobble');
+const root = new URL('../../', import.meta.url);
+const RUNS = 3;
+const CASES = [{ n: 64, frames: 180 }, { n: 256, frames: 20 }];
+const SETTING = { substeps: 8, iterations: 1, tethers: true };
+const median = (a) => [...a].sort((x, y) => x - y)[a.length >> 1];
+
+async function load(dir) {
+  const w = await import(new URL(`${dir}/wobble.js`, root));
+  w.initSync({ module: readFileSync(new URL(`${dir}/wobble_bg.wasm`, root)) });
+  return w;
+}
+
+function wasmCase(w, { n, frames }) {
+  const ms = [];
+  let evaluations = 0, height = 0;
+  for (let r = 0; r < RUNS; r++) {
+    const c = new w.PeerCloth(n, 1e4, SETTING.substeps, SETTING.iterations, SETTING.tethers);
+    evaluations = c.springEvaluationsPerFrame();
+    const start = performance.now();
+    for (let f = 0; f < frames; f++) c.step();
+    ms.push((performance.now() - start) / frames);
+    height = c.centreHeight();
+    c.free();
+  }
+  return { ms: median(ms), evaluations, height };
+}
+
+const rows = [];
+const builds = [['wasm, simd128 (the page)', await load('pkg')], ['wasm, scalar', await load('pkg-scalar')]];
+for (const c of CASES) {
+  const native = JSON.parse(execFileSync(nativeBin, ['peers', 'cloth', '--n', String(c.n), '--k', '1e4',
+    '--substeps', String(SETTING.substeps), '--iterations', String(SETTING.iterations), '--tethers', '1',
+    '--runs', String(RUNS), '--frames', String(c.frames)]).toString());
+  const nativeMs = median(native.ms);
+  rows.push({ n: c.n, build: 'native', ms: nativeMs, evaluations: native.evaluationsPerFrame, same: 'yes', nativeMs });
+  for (const [name, w] of builds) {
+    const r = wasmCase(w, c);
+    const same = Math.abs(r.height - native.heights[c.frames - 1]) <= 1e-6 ? 'yes' : 'no';
+    rows.push({ n: c.n, build: name, ms: r.ms, evaluations: r.evaluations, same, nativeMs });
+    console.log(`springs: ${c.n}x${c.n} ${name}: ${r.ms.toFixed(2)} ms`);
+  }
+}
+const lines = [
+  '# Spring evaluations per second',
+  '',
+  'Written by `cargo xtask bench` (`web/bench/springs.mjs`); do not edit by hand. One run on',
+  `${os.cpus()[0]?.model ?? 'unknown CPU'} (${os.cpus().length} cores), node ${process.version}.`,
+  '',
+  'The peer cloth (`docs/peers.md`: 2 m, 1 kg, two corner pins, k = 1e4 N/m) under the game default: XPBD,',
+  '8 substeps of one symmetric sweep pair, tethers. An evaluation is one spring projection',
+  `(springs x substeps x 2 sweeps per frame). Median of ${RUNS} runs; "same motion" compares the final`,
+  'centre height with the native run to 1e-6 m.',
+  '',
+  '| cloth | build | ms per frame | M spring evaluations / s | time / native | same motion as native |',
+  '|---|---|---:|---:|---:|---|',
+  ...rows.map((r) => `| ${r.n} x ${r.n} | ${r.build} | ${r.ms.toFixed(2)} | ${(r.evaluations / r.ms / 1000).toFixed(0)} | ${(r.ms / r.nativeMs).toFixed(2)} | ${r.same} |`),
+  '',
+  'Reproduce: `cargo xtask bench --springs-only` (without the flag, the criterion benches run first).',
+  '',
+];
+writeFileSync(out, lines.join('\n'));
+console.log(`springs: wrote ${out}`);
