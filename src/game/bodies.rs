@@ -116,6 +116,7 @@ fn cloth(world: &mut World, desc: &ClothSheetDesc) -> Result<Deformable, WorldEr
         bend: SpringKindParams::new(4.0, 0.01),
         pinned: desc.pinned.iter().map(|p| (p[0], p[1])).collect(),
         tethers: desc.tethers,
+        ..ClothDesc::default()
     })?;
     // Wound so their normals follow u x v, the grid normals' orientation.
     let mut triangles = Vec::with_capacity(((w - 1) * (h - 1) * 2) as usize);

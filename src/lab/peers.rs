@@ -94,6 +94,99 @@ impl PeerCloth {
     }
 }
 
+/// A world that never sleeps, stepping with `step`, with a ground plane at y = 0 and `body`.
+fn on_ground(step: StepConfig, body: DeformableDesc) -> Result<(World, BodyHandle), String> {
+    let mut world = World::new(WorldConfig {
+        sleep_time: None,
+        step,
+        ..WorldConfig::default()
+    })
+    .map_err(|e| e.to_string())?;
+    world
+        .add_plane(&PlaneDesc {
+            normal: Vec3::Y,
+            offset: 0.0,
+            material: Material::DEFAULT,
+        })
+        .map_err(|e| e.to_string())?;
+    let body = world.add_deformable(body).map_err(|e| e.to_string())?;
+    Ok((world, body))
+}
+
+/// Ten Minute Physics' self-collision demo as Wobble runs it: a 30 x 200 cloth (6000 particles,
+/// 1 cm apart, 1 cm thick) hanging straight down from 2 m, free, falling onto the ground and
+/// heaping up; XPBD in 10 substeps per 1/60 s frame.
+pub struct PeerHeap {
+    world: World,
+    body: BodyHandle,
+    rest: Vec<Vec3>,
+}
+
+/// Self-collision thickness of the heap cloth, metres.
+pub const HEAP_THICKNESS: f32 = 0.01;
+
+impl PeerHeap {
+    /// The world: ground at y = 0, the cloth above it.
+    pub fn new() -> Result<Self, String> {
+        let cloth = build_cloth(&ClothDesc {
+            width: 30,
+            height: 200,
+            spacing: HEAP_THICKNESS,
+            origin: Vec3::new(-0.15, 2.0, 0.0),
+            u_axis: Vec3::X,
+            v_axis: Vec3::NEG_Y,
+            particle_mass: 0.001,
+            stretch: SpringKindParams::new(1000.0, 0.01),
+            shear: SpringKindParams::new(500.0, 0.01),
+            bend: SpringKindParams::new(1.0, 0.001),
+            self_collision: Some(HEAP_THICKNESS),
+            ..ClothDesc::default()
+        })
+        .map_err(|e| e.to_string())?;
+        let rest = cloth.mesh.particles.pos.clone();
+        // As in Ten Minute Physics' demo: 10 substeps, and no particle faster than 0.2
+        // thicknesses per substep, so layers cannot pass through each other.
+        let step = StepConfig {
+            substeps: 10,
+            max_speed: Some(0.2 * HEAP_THICKNESS * 600.0),
+            ..StepConfig::game_default()
+        };
+        let (world, body) =
+            on_ground(step, DeformableDesc::cloth(cloth, 0.005, Material::DEFAULT))?;
+        Ok(Self { world, body, rest })
+    }
+
+    /// One 1/60 s frame.
+    pub fn step(&mut self) -> Result<(), String> {
+        self.world.step(1.0 / 60.0).map_err(|e| e.to_string())
+    }
+
+    /// Smallest distance between particles more than two thicknesses apart at rest (brute
+    /// force: call it once, not per frame).
+    pub fn closest_far_pair(&self) -> f32 {
+        let Ok(mesh) = self.world.mesh(self.body) else {
+            return f32::NAN;
+        };
+        let pos = &mesh.particles.pos;
+        let mut best = f32::MAX;
+        for i in 0..pos.len() {
+            for j in i + 1..pos.len() {
+                if self.rest[i].distance(self.rest[j]) > 2.0 * HEAP_THICKNESS {
+                    best = best.min(pos[i].distance(pos[j]));
+                }
+            }
+        }
+        best
+    }
+
+    /// Height of the highest particle in metres.
+    pub fn top(&self) -> f32 {
+        self.world.mesh(self.body).map_or(f32::NAN, |m| {
+            m.particles.pos.iter().map(|p| p.y).fold(f32::MIN, f32::max)
+        })
+    }
+}
+
 /// A 0.5 m-radius soft sphere (icosphere, 642 surface particles and a centre, 1 kg) dropped from
 /// 1 m onto a ground plane under the game default.
 pub struct PeerSphere {
@@ -124,21 +217,10 @@ impl PeerSphere {
         };
         let body =
             build_soft_body(&shape.positions, &shape.indices, &desc).map_err(|e| e.to_string())?;
-        let mut world = World::new(WorldConfig {
-            sleep_time: None,
-            ..WorldConfig::default()
-        })
-        .map_err(|e| e.to_string())?;
-        world
-            .add_plane(&PlaneDesc {
-                normal: Vec3::Y,
-                offset: 0.0,
-                material: Material::DEFAULT,
-            })
-            .map_err(|e| e.to_string())?;
-        let body = world
-            .add_deformable(DeformableDesc::soft(body, 0.01, Material::DEFAULT))
-            .map_err(|e| e.to_string())?;
+        let (world, body) = on_ground(
+            StepConfig::game_default(),
+            DeformableDesc::soft(body, 0.01, Material::DEFAULT),
+        )?;
         let mut sphere = Self {
             world,
             body,

@@ -4,7 +4,7 @@ use glam::Vec3;
 
 use super::params::{finite, positive};
 use super::springs::spring_length;
-use super::{ParticleId, PhysicsError, SpringKind, SpringKindParams, SpringMesh};
+use super::{ParticleId, PhysicsError, SelfCollision, SpringKind, SpringKindParams, SpringMesh};
 
 /// Plain data describing a cloth grid.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,6 +34,11 @@ pub struct ClothDesc {
     /// Tether every particle to its 2 nearest pins at its rest distance (default true): a hanging
     /// cloth then stretches under 10 % at any resolution instead of sagging further with every row.
     pub tethers: bool,
+    /// Self-collision thickness in metres (None, the default: the cloth passes through itself).
+    /// About the spacing; XPBD only.
+    pub self_collision: Option<f32>,
+    /// Fraction of sliding removed where the cloth touches itself, in `[0, 1]`.
+    pub self_friction: f32,
 }
 
 impl Default for ClothDesc {
@@ -51,6 +56,8 @@ impl Default for ClothDesc {
             bend: SpringKindParams::new(10.0, 0.01),
             pinned: Vec::new(),
             tethers: true,
+            self_collision: None,
+            self_friction: 0.3,
         }
     }
 }
@@ -186,6 +193,10 @@ pub fn build_cloth(desc: &ClothDesc) -> Result<Cloth, PhysicsError> {
     }
     if desc.tethers {
         mesh.tether_to_pins(TETHERS_PER_PARTICLE);
+    }
+    if let Some(thickness) = desc.self_collision {
+        let rest = mesh.particles.pos.clone();
+        mesh.self_collision = Some(SelfCollision::new(thickness, desc.self_friction, rest)?);
     }
     Ok(Cloth {
         mesh,

@@ -2,6 +2,7 @@
 
 use glam::Vec3;
 
+use super::self_collision::SelfCollision;
 use super::springs::{potential_energy, spring_length};
 use super::tether::{nearest_anchors, Tether};
 use super::{
@@ -19,6 +20,8 @@ pub struct SpringMesh {
     pub kinds: Vec<SpringKindParams>,
     /// Long-range attachments to pinned particles (see [`SpringMesh::tether_to_pins`]).
     pub tethers: Vec<Tether>,
+    /// Particle-particle collision inside this mesh (XPBD only), e.g. a cloth folding on itself.
+    pub self_collision: Option<SelfCollision>,
 }
 
 impl SpringMesh {

@@ -19,7 +19,7 @@ const USAGE: &str = "usage:
   wobble render-bench [--scenes a,b] [--frames N] [--size WxH] [--steps N] [--out FILE.md]
       GPU ms per pass and wall ms per frame of each scene, shadow volumes and shadow maps
   wobble peers cloth --n N --k K --substeps S --iterations I --tethers 0|1 [--runs R] [--frames F]
-  wobble peers sphere [--runs R] [--frames F]
+  wobble peers sphere|heap [--runs R] [--frames F]
       one native case of the Bullet side-by-side bench as JSON (`cargo xtask peers` runs them all)";
 
 /// Runs the command line; returns the exit code.
@@ -201,7 +201,12 @@ fn peers(problem: Option<&str>, flags: &Result<Flags<'_>, String>) -> Result<(),
             super::peers_native::cloth(n, k, setting, runs, frames)?
         }
         Some("sphere") => super::peers_native::sphere(runs, frames)?,
-        _ => return Err(format!("peers: expected `cloth` or `sphere`\n{USAGE}")),
+        Some("heap") => super::peers_native::heap(runs, frames)?,
+        _ => {
+            return Err(format!(
+                "peers: expected `cloth`, `sphere` or `heap`\n{USAGE}"
+            ))
+        }
     };
     println!("{json}");
     Ok(())

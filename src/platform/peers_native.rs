@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use crate::lab::peers::{PeerCloth, PeerSetting, PeerSphere};
+use crate::lab::peers::{PeerCloth, PeerHeap, PeerSetting, PeerSphere};
 
 /// One untimed run of `frames` frames of the peer cloth that records the centre height of every
 /// frame, the end stretch and whether it exploded; then `runs` timed runs (ms per frame of each).
@@ -38,6 +38,30 @@ pub fn cloth(
     Ok(serde_json::json!({
         "ms": ms, "mean": mean, "max": max, "exploded": exploded, "heights": heights,
         "evaluationsPerFrame": evaluations,
+    })
+    .to_string())
+}
+
+/// The self-collision heap the same way: one recorded run (closest far pair and top at the
+/// end), then `runs` timed runs.
+pub fn heap(runs: u32, frames: u32) -> Result<String, String> {
+    let mut heap = PeerHeap::new()?;
+    let mut failed = false;
+    for _ in 0..frames {
+        failed |= heap.step().is_err();
+    }
+    let (closest, top) = (heap.closest_far_pair(), heap.top());
+    let mut ms = Vec::new();
+    for _ in 0..runs {
+        let mut heap = PeerHeap::new()?;
+        let start = Instant::now();
+        for _ in 0..frames {
+            let _ = heap.step();
+        }
+        ms.push(start.elapsed().as_secs_f64() * 1000.0 / f64::from(frames.max(1)));
+    }
+    Ok(serde_json::json!({
+        "ms": ms, "closest": closest, "top": top, "exploded": failed,
     })
     .to_string())
 }

@@ -1,6 +1,6 @@
 //! The peer bench's problems for JavaScript (`web/bench/peers.mjs` times them next to ammo.js).
 
-use crate::lab::peers::{PeerCloth, PeerSetting, PeerSphere};
+use crate::lab::peers::{PeerCloth, PeerHeap, PeerSetting, PeerSphere};
 use wasm_bindgen::prelude::*;
 
 /// The hanging peer cloth (see [`PeerCloth`]).
@@ -56,6 +56,35 @@ impl PeerClothJs {
     #[wasm_bindgen(js_name = maxStretch)]
     pub fn max_stretch(&self) -> f32 {
         self.0.stretch().1
+    }
+}
+
+/// The self-collision heap (see [`PeerHeap`]).
+#[wasm_bindgen(js_name = PeerHeap)]
+pub struct PeerHeapJs(PeerHeap);
+
+#[wasm_bindgen(js_class = PeerHeap)]
+impl PeerHeapJs {
+    /// The hanging 30 x 200 cloth above the ground.
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> Result<PeerHeapJs, JsError> {
+        PeerHeap::new().map(Self).map_err(|e| JsError::new(&e))
+    }
+
+    /// One 1/60 s frame; false on an error.
+    pub fn step(&mut self) -> bool {
+        self.0.step().is_ok()
+    }
+
+    /// Smallest distance between particles far apart at rest (brute force: once).
+    #[wasm_bindgen(js_name = closestFarPair)]
+    pub fn closest_far_pair(&self) -> f32 {
+        self.0.closest_far_pair()
+    }
+
+    /// Height of the highest particle.
+    pub fn top(&self) -> f32 {
+        self.0.top()
     }
 }
 

@@ -140,6 +140,17 @@ export function wobbleSphere(wobble) {
   };
 }
 
+/** The self-collision heap (Wobble only: Bullet's cloth has no self-collision by default). */
+export function wobbleHeap(wobble) {
+  const h = new wobble.PeerHeap();
+  return {
+    step: () => h.step(),
+    centreHeight: () => 0,
+    free: () => h.free(),
+    finish: () => ({ closest: h.closestFarPair(), top: h.top() }),
+  };
+}
+
 /** One untimed run that records every frame (heights, volume, failures), then TIMED_RUNS timed
  * runs of the bare steps: ms per frame of each. */
 export function runCase(make, kind, timedRuns = TIMED_RUNS) {
@@ -156,6 +167,8 @@ export function runCase(make, kind, timedRuns = TIMED_RUNS) {
     const { mean, max } = first.stretch();
     Object.assign(out, { mean, max });
     out.exploded ||= !Number.isFinite(max) || max > 1;
+  } else if (kind === 'heap') {
+    Object.assign(out, first.finish());
   } else {
     Object.assign(out, { volumeEnd: first.volumeRatio(), volumeMin, heightEnd: heights[FRAMES - 1] });
   }
@@ -190,5 +203,7 @@ export function runAll(wobble, Ammo, sizes, log = () => {}) {
     results.sphere[`bullet: ${it} iterations, pressure`] = runCase(() => bulletSphere(Ammo, it), 'sphere');
   }
   log('sphere');
+  results.heap = { 'wobble: 10 substeps, self-collision': runCase(() => wobbleHeap(wobble), 'heap') };
+  log('heap');
   return results;
 }

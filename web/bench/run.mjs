@@ -57,6 +57,7 @@ if (nativeBin) {
     }
   }
   native.sphere['wobble: game default'] = run(['sphere']);
+  native.heap = { 'wobble: 10 substeps, self-collision': run(['heap']) };
 }
 
 const sorted = (a) => [...a].sort((x, y) => x - y);
@@ -106,6 +107,18 @@ lines.push('', '## Soft sphere dropped on the ground: radius 0.5 m, 1 kg, centre
   '|---|---:|---:|---:|---:|---:|---:|---|');
 for (const [label, r] of Object.entries(node.sphere)) {
   lines.push(`| ${label} | ${minMed(r)} | ${minMed(chromium?.sphere[label])} | ${minMed(native.sphere[label])} | ${pct(r.volumeEnd)} | ${pct(r.volumeMin)} | ${r.heightEnd.toFixed(3)} m | ${r.exploded ? 'yes' : 'no'} |`);
+}
+lines.push('', '## Self-collision heap: a 30 x 200 cloth falling onto the ground', '',
+  "Ten Minute Physics' self-collision demo as Wobble runs it: 6000 particles 1 cm apart, 1 cm thick,",
+  'hanging straight down from 2 m and let go; XPBD in 10 substeps per frame, speeds capped at 0.2',
+  "thicknesses per substep as in that demo; 3 s. That demo's JavaScript takes 46.7 ms per frame on this",
+  'machine. "closest far pair" is the smallest distance at 3 s between particles more than two',
+  'thicknesses apart at rest (below the thickness, layers have pressed into each other).',
+  '',
+  '| engine: setting | node ms/frame | Chromium ms/frame | native ms/frame | closest far pair at 3 s | top of the heap at 3 s |',
+  '|---|---:|---:|---:|---:|---:|');
+for (const [label, r] of Object.entries(node.heap)) {
+  lines.push(`| ${label} | ${minMed(r)} | ${minMed(chromium?.heap?.[label])} | ${minMed(native.heap?.[label])} | ${(1000 * r.closest).toFixed(1)} mm | ${r.top.toFixed(3)} m |`);
 }
 lines.push('', 'Reproduce: `cargo xtask peers` (builds the release wasm and native binary, serves the page, about 10 minutes on 2 cores).', '');
 writeFileSync(out, lines.join('\n'));

@@ -26,6 +26,10 @@ async function load(dir) {
 function wasmCase(w, { n, frames }) {
   const ms = [];
   let evaluations = 0, height = 0;
+  // One untimed run first, so the engine's optimising compiler has taken over (as in peers.mjs).
+  const warm = new w.PeerCloth(n, 1e4, SETTING.substeps, SETTING.iterations, SETTING.tethers);
+  for (let f = 0; f < frames; f++) warm.step();
+  warm.free();
   for (let r = 0; r < RUNS; r++) {
     const c = new w.PeerCloth(n, 1e4, SETTING.substeps, SETTING.iterations, SETTING.tethers);
     evaluations = c.springEvaluationsPerFrame();
@@ -61,7 +65,7 @@ const lines = [
   '',
   'The peer cloth (`docs/peers.md`: 2 m, 1 kg, two corner pins, k = 1e4 N/m) under the game default: XPBD,',
   '8 substeps of one symmetric sweep pair, tethers. An evaluation is one spring projection',
-  `(springs x substeps x 2 sweeps per frame). Median of ${RUNS} runs; "same motion" compares the final`,
+  `(springs x substeps x 2 sweeps per frame). Median of ${RUNS} runs after an untimed one; "same motion" compares the final`,
   'centre height with the native run to 1e-6 m.',
   '',
   '| cloth | build | ms per frame | M spring evaluations / s | time / native | same motion as native |',

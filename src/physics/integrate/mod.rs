@@ -232,6 +232,8 @@ pub(crate) struct Scratch {
     pub(crate) batches: Vec<xpbd::Batch>,
     pub(crate) tail: Vec<xpbd::Packed>,
     pub(crate) lambda4: Vec<wide::f32x4>,
+    /// XPBD self-collision: the particle hash and this substep's touching pairs.
+    pub(crate) pairs: crate::physics::self_collision::Pairs,
     /// XPBD: per kind, compliance, damping and one-sidedness for this step (None: inactive).
     pub(crate) kind_consts: Vec<Option<(f32, f32, bool)>>,
     /// Positions before the step, restored when it diverges.
@@ -346,6 +348,8 @@ impl Stepper {
     /// every kind and every inverse mass, and the explicit integrators' damping bound.
     pub(crate) fn prepare(&mut self, mesh: &SpringMesh) -> Result<(), PhysicsError> {
         self.pack_stale = true;
+        // Positions may have been moved between steps (a restore, an edit): search afresh.
+        self.scratch.pairs.invalidate();
         let n = mesh.particles.len();
         let p = &mesh.particles;
         if p.vel.len() != n || p.force.len() != n || p.inv_mass.len() != n {
@@ -372,6 +376,16 @@ impl Stepper {
             k.validate()?;
         }
         tether::validate(&mesh.tethers, n)?;
+        if let Some(sc) = &mesh.self_collision {
+            sc.validate(n)?;
+            if self.config.integrator != Integrator::Xpbd {
+                return Err(PhysicsError::InvalidParameter {
+                    name: "self_collision",
+                    value: f64::from(sc.thickness),
+                    expected: "the XPBD integrator (self-collision is solved inside its sweeps)",
+                });
+            }
+        }
         let max_w = 1.0 / MIN_MASS;
         if let Some(particle) = p
             .inv_mass

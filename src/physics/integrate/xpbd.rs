@@ -16,8 +16,8 @@ use glam::{Vec3, Vec3A};
 use wide::f32x4;
 
 use super::{Scratch, StepConfig};
-use crate::physics::tether;
 use crate::physics::SpringMesh;
+use crate::physics::{self_collision, tether};
 
 /// Springs per SIMD batch.
 const LANES: usize = 4;
@@ -208,6 +208,15 @@ pub(super) fn substep(mesh: &mut SpringMesh, config: &StepConfig, s: &mut Scratc
         let d = *v * h;
         *xd = [(*x + d).into(), d.into()];
     }
+    let n = p.len();
+    if let Some(sc) = &mesh.self_collision {
+        let reach = xd[..n]
+            .iter()
+            .map(|x| x[1].length_squared())
+            .fold(0.0, f32::max)
+            .sqrt();
+        s.pairs.refresh(sc, xd, n, reach);
+    }
     p.force.fill(Vec3::ZERO);
     s.lambda4.fill(f32x4::ZERO);
     let tail_lambda = &mut s.lambda[..s.tail.len()];
@@ -226,8 +235,12 @@ pub(super) fn substep(mesh: &mut SpringMesh, config: &StepConfig, s: &mut Scratc
             project4(batch, lambda, xd);
         }
     }
+    if let Some(sc) = &mesh.self_collision {
+        self_collision::project(sc, &s.pairs.pairs, xd, &p.inv_mass);
+    }
     tether::project(&mesh.tethers, xd, &p.inv_mass);
     let inv_h = 1.0 / h;
+    let mut moved = 0.0f32;
     for (((x, v), &[xa, d]), &w) in p
         .pos
         .iter_mut()
@@ -235,12 +248,14 @@ pub(super) fn substep(mesh: &mut SpringMesh, config: &StepConfig, s: &mut Scratc
         .zip(xd.iter())
         .zip(&p.inv_mass)
     {
+        moved = moved.max(d.length_squared());
         *x = xa.into();
         // Pinned particles keep their (kinematic) velocity exactly.
         if w > 0.0 {
             *v = Vec3::from(d) * inv_h;
         }
     }
+    s.pairs.moved(moved.sqrt());
 }
 
 /// Projects four springs that share no particle, one per lane: the same update as [`project`].
