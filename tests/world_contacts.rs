@@ -7,7 +7,9 @@ use wobble::physics::world::{
     DeformableDesc, HeightfieldDesc, Material, PlaneDesc, SphereDesc, TriMeshDesc, World,
     WorldConfig,
 };
-use wobble::physics::{build_cloth, ClothDesc, Environment, StepConfig};
+use wobble::physics::{
+    build_cloth, build_soft_body, ClothDesc, Environment, SoftBodyDesc, StepConfig,
+};
 use world_common::{cube_mesh, soft_cube, world_with_ground};
 
 const DT: f32 = 1.0 / 60.0;
@@ -346,4 +348,64 @@ fn elastic_soft_cube_drop_never_gains_energy() {
     }
     println!("elastic soft cube: start {e0:.4} J, largest gain {worst:.2e} J");
     assert!(worst <= 1e-4 * e0.abs(), "gained {worst} J");
+}
+
+#[test]
+fn a_jelly_smaller_than_the_cloth_spacing_rests_on_the_sheet_instead_of_falling_through() {
+    // A trampoline of 0.25 m cells pinned at its corners, and a 0.16 m jelly dropped on the
+    // middle of one cell: no cloth particle is under it, so only its own particles against the
+    // sheet's triangles can hold it.
+    let mut world = World::new(WorldConfig {
+        sleep_time: None,
+        ..WorldConfig::default()
+    })
+    .expect("world");
+    let n = 9u32;
+    let spacing = 0.25;
+    let half = 0.5 * spacing * (n - 1) as f32;
+    let cloth = build_cloth(&ClothDesc {
+        width: n,
+        height: n,
+        spacing,
+        origin: Vec3::new(-half, 1.0, -half),
+        particle_mass: 0.05,
+        stretch: wobble::physics::SpringKindParams::new(2000.0, 0.5),
+        shear: wobble::physics::SpringKindParams::new(500.0, 0.5),
+        bend: wobble::physics::SpringKindParams::new(10.0, 0.1),
+        pinned: vec![(0, 0), (n - 1, 0), (0, n - 1), (n - 1, n - 1)],
+        ..ClothDesc::default()
+    })
+    .expect("cloth");
+    world
+        .add_deformable(DeformableDesc::cloth(cloth, 0.01, Material::DEFAULT))
+        .expect("cloth");
+    let shape = wobble::scene::shapes::icosphere(2);
+    let desc = SoftBodyDesc {
+        particle_mass: 0.005,
+        centre_mass: 0.005,
+        scale: 0.08,
+        translation: Vec3::new(0.125, 1.5, 0.125),
+        ..SoftBodyDesc::default()
+    };
+    let body = build_soft_body(&shape.positions, &shape.indices, &desc).expect("jelly");
+    let jelly = world
+        .add_deformable(DeformableDesc::soft(body, 0.01, Material::DEFAULT))
+        .expect("jelly");
+    for _ in 0..180 {
+        world.step(DT).expect("step");
+    }
+    let lowest = world
+        .mesh(jelly)
+        .expect("mesh")
+        .particles
+        .pos
+        .iter()
+        .map(|p| p.y)
+        .fold(f32::MAX, f32::min);
+    // The sheet sags under it, but the jelly stays on top (it would be at the ground, 1 m
+    // below, had it passed through).
+    assert!(
+        lowest > 0.6,
+        "the jelly fell through the cloth: lowest particle at {lowest} m"
+    );
 }

@@ -161,22 +161,25 @@ impl PeerHeap {
         self.world.step(1.0 / 60.0).map_err(|e| e.to_string())
     }
 
-    /// Smallest distance between particles more than two thicknesses apart at rest (brute
-    /// force: call it once, not per frame).
-    pub fn closest_far_pair(&self) -> f32 {
+    /// Among particles more than two thicknesses apart at rest: the smallest distance now, and
+    /// how many pairs are closer than half the thickness (layers pressed into each other). Brute
+    /// force: call it once, not per frame.
+    pub fn far_pairs(&self) -> (f32, u32) {
         let Ok(mesh) = self.world.mesh(self.body) else {
-            return f32::NAN;
+            return (f32::NAN, 0);
         };
         let pos = &mesh.particles.pos;
-        let mut best = f32::MAX;
+        let (mut closest, mut pressed) = (f32::MAX, 0);
         for i in 0..pos.len() {
             for j in i + 1..pos.len() {
                 if self.rest[i].distance(self.rest[j]) > 2.0 * HEAP_THICKNESS {
-                    best = best.min(pos[i].distance(pos[j]));
+                    let d = pos[i].distance(pos[j]);
+                    closest = closest.min(d);
+                    pressed += u32::from(d < 0.5 * HEAP_THICKNESS);
                 }
             }
         }
-        best
+        (closest, pressed)
     }
 
     /// Height of the highest particle in metres.

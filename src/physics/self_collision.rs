@@ -1,8 +1,9 @@
 //! Particle-particle collision inside one mesh, so a cloth folds onto itself instead of passing
 //! through (after Müller's Ten Minute Physics "self collision" demo): a spatial hash of the
 //! particles, rebuilt every substep at the predicted positions, finds the pairs closer than the
-//! thickness; after the spring sweeps each pair is pushed apart to `min(thickness, rest
-//! distance)` and part of its sliding is removed (friction). Only ever removes motion.
+//! thickness (leaving pairs that close at rest to the springs); after the spring sweeps each
+//! pair is pushed apart to `min(thickness, rest distance)` and part of its sliding is removed
+//! (friction). Only ever removes motion.
 
 use glam::{Vec3, Vec3A};
 
@@ -160,21 +161,44 @@ fn find_pairs(
     pairs.clear();
     for (i, x) in xd[..n].iter().enumerate() {
         let [cx, cy, cz] = hash.cell(x[0]);
-        for dz in -1..=1 {
-            for dy in -1..=1 {
-                for dx in -1..=1 {
-                    let s = hash.slot([cx + dx, cy + dy, cz + dz]);
-                    let (from, to) = (hash.start[s] as usize, hash.start[s + 1] as usize);
-                    for &j in &hash.entries[from..to] {
-                        if (j as usize) > i && (xd[j as usize][0] - x[0]).length_squared() < t * t {
-                            pairs.push([i as u32, j]);
-                        }
-                    }
+        // Its own cell (later particles only) and the 13 neighbour cells "ahead" of it: every
+        // pair in different cells is met from exactly one side.
+        for (k, [dx, dy, dz]) in FORWARD.iter().enumerate() {
+            let s = hash.slot([cx + dx, cy + dy, cz + dz]);
+            let (from, to) = (hash.start[s] as usize, hash.start[s + 1] as usize);
+            for &j in &hash.entries[from..to] {
+                let ju = j as usize;
+                let ahead = k > 0 || ju > i;
+                // Pairs this close at rest are neighbours the springs already keep apart.
+                if ahead
+                    && ju != i
+                    && (xd[ju][0] - x[0]).length_squared() < t * t
+                    && sc.rest[ju].distance_squared(sc.rest[i]) >= t * t
+                {
+                    pairs.push([i as u32, j]);
                 }
             }
         }
     }
 }
+
+/// The cell itself, then the 13 of its 26 neighbours whose offset is lexicographically positive.
+const FORWARD: [[i32; 3]; 14] = [
+    [0, 0, 0],
+    [1, 0, 0],
+    [-1, 1, 0],
+    [0, 1, 0],
+    [1, 1, 0],
+    [-1, -1, 1],
+    [0, -1, 1],
+    [1, -1, 1],
+    [-1, 0, 1],
+    [0, 0, 1],
+    [1, 0, 1],
+    [-1, 1, 1],
+    [0, 1, 1],
+    [1, 1, 1],
+];
 
 /// Pushes every touching pair apart and removes part of its sliding, updating positions and
 /// substep displacements together (XPBD derives velocity from the displacement).

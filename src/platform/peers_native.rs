@@ -50,7 +50,7 @@ pub fn heap(runs: u32, frames: u32) -> Result<String, String> {
     for _ in 0..frames {
         failed |= heap.step().is_err();
     }
-    let (closest, top) = (heap.closest_far_pair(), heap.top());
+    let ((closest, pressed), top) = (heap.far_pairs(), heap.top());
     let mut ms = Vec::new();
     for _ in 0..runs {
         let mut heap = PeerHeap::new()?;
@@ -61,7 +61,7 @@ pub fn heap(runs: u32, frames: u32) -> Result<String, String> {
         ms.push(start.elapsed().as_secs_f64() * 1000.0 / f64::from(frames.max(1)));
     }
     Ok(serde_json::json!({
-        "ms": ms, "closest": closest, "top": top, "exploded": failed,
+        "ms": ms, "closest": closest, "pressed": pressed, "top": top, "exploded": failed,
     })
     .to_string())
 }

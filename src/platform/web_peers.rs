@@ -79,7 +79,13 @@ impl PeerHeapJs {
     /// Smallest distance between particles far apart at rest (brute force: once).
     #[wasm_bindgen(js_name = closestFarPair)]
     pub fn closest_far_pair(&self) -> f32 {
-        self.0.closest_far_pair()
+        self.0.far_pairs().0
+    }
+
+    /// How many pairs far apart at rest are closer than half the thickness (brute force: once).
+    #[wasm_bindgen(js_name = pressedPairs)]
+    pub fn pressed_pairs(&self) -> u32 {
+        self.0.far_pairs().1
     }
 
     /// Height of the highest particle.

@@ -147,7 +147,7 @@ export function wobbleHeap(wobble) {
     step: () => h.step(),
     centreHeight: () => 0,
     free: () => h.free(),
-    finish: () => ({ closest: h.closestFarPair(), top: h.top() }),
+    finish: () => ({ closest: h.closestFarPair(), pressed: h.pressedPairs(), top: h.top() }),
   };
 }
 

@@ -112,13 +112,13 @@ lines.push('', '## Self-collision heap: a 30 x 200 cloth falling onto the ground
   "Ten Minute Physics' self-collision demo as Wobble runs it: 6000 particles 1 cm apart, 1 cm thick,",
   'hanging straight down from 2 m and let go; XPBD in 10 substeps per frame, speeds capped at 0.2',
   "thicknesses per substep as in that demo; 3 s. That demo's JavaScript takes 46.7 ms per frame on this",
-  'machine. "closest far pair" is the smallest distance at 3 s between particles more than two',
-  'thicknesses apart at rest (below the thickness, layers have pressed into each other).',
+  'machine. Of the 18 million pairs of particles more than two thicknesses apart at rest: the closest',
+  'at 3 s, and how many are closer than half the thickness (layers pressed into each other).',
   '',
-  '| engine: setting | node ms/frame | Chromium ms/frame | native ms/frame | closest far pair at 3 s | top of the heap at 3 s |',
-  '|---|---:|---:|---:|---:|---:|');
+  '| engine: setting | node ms/frame | Chromium ms/frame | native ms/frame | closest far pair | pairs closer than half the thickness | top of the heap |',
+  '|---|---:|---:|---:|---:|---:|---:|');
 for (const [label, r] of Object.entries(node.heap)) {
-  lines.push(`| ${label} | ${minMed(r)} | ${minMed(chromium?.heap?.[label])} | ${minMed(native.heap?.[label])} | ${(1000 * r.closest).toFixed(1)} mm | ${r.top.toFixed(3)} m |`);
+  lines.push(`| ${label} | ${minMed(r)} | ${minMed(chromium?.heap?.[label])} | ${minMed(native.heap?.[label])} | ${(1000 * r.closest).toFixed(1)} mm | ${r.pressed} | ${r.top.toFixed(3)} m |`);
 }
 lines.push('', 'Reproduce: `cargo xtask peers` (builds the release wasm and native binary, serves the page, about 10 minutes on 2 cores).', '');
 writeFileSync(out, lines.join('\n'));

@@ -19,6 +19,9 @@ use super::{Scratch, StepConfig};
 use crate::physics::SpringMesh;
 use crate::physics::{self_collision, tether};
 
+/// Passes over the touching pairs per substep.
+const SELF_COLLISION_PASSES: usize = 2;
+
 /// Springs per SIMD batch.
 const LANES: usize = 4;
 /// Colours tried before a spring goes to the one-by-one tail.
@@ -236,7 +239,11 @@ pub(super) fn substep(mesh: &mut SpringMesh, config: &StepConfig, s: &mut Scratc
         }
     }
     if let Some(sc) = &mesh.self_collision {
-        self_collision::project(sc, &s.pairs.pairs, xd, &p.inv_mass);
+        // A heap is a stack: one pass leaves layers pressed into each other (49 pairs closer
+        // than half the thickness in the 30x200 heap of `cargo xtask peers`), two leave 1.
+        for _ in 0..SELF_COLLISION_PASSES {
+            self_collision::project(sc, &s.pairs.pairs, xd, &p.inv_mass);
+        }
     }
     tether::project(&mesh.tethers, xd, &p.inv_mass);
     let inv_h = 1.0 / h;

@@ -99,13 +99,16 @@ pub(crate) fn pair(
                     particles_vs_surface(out, bodies, statics, i, j, reach);
                     particles_vs_surface(out, bodies, statics, j, i, reach);
                 }
-                // Cloth drapes over soft bodies; soft particles against the two-sided sheet are
-                // not tested (the sheet has no inside to push them out of).
+                // Cloth particles drape over the soft body's skin, and soft particles rest on
+                // the sheet's triangles (two-sided: the sheet has no inside), so a jelly smaller
+                // than the cloth's spacing cannot fall between its particles.
                 (DeformableKind::Cloth, DeformableKind::Soft) => {
                     particles_vs_surface(out, bodies, statics, i, j, reach);
+                    particles_vs_surface(out, bodies, statics, j, i, reach);
                 }
                 (DeformableKind::Soft, DeformableKind::Cloth) => {
                     particles_vs_surface(out, bodies, statics, j, i, reach);
+                    particles_vs_surface(out, bodies, statics, i, j, reach);
                 }
                 (DeformableKind::Cloth, DeformableKind::Cloth) => stats.pairs_skipped += 1,
             }
@@ -136,8 +139,10 @@ fn side_of(body: &Body, index: u32) -> Side {
     }
 }
 
-/// Particles of soft body `i` against the surface triangles of soft body `j`: for each particle
-/// inside `j`'s bounding sphere, the nearest triangle point (face, edge or vertex) becomes a contact.
+/// Particles of body `i` against the surface triangles of body `j`: for each particle inside
+/// `j`'s bounding sphere, the nearest triangle point (face, edge or vertex) becomes a contact.
+/// A soft `j` is closed (a particle found inside is pushed out); a cloth `j` is an open sheet
+/// (only triangles within reach count).
 fn particles_vs_surface(
     out: &mut Vec<Contact>,
     bodies: &[Body],
@@ -159,7 +164,11 @@ fn particles_vs_surface(
         if (x - bj.centre).length_squared() > r * r || x.cmplt(lo).any() || x.cmpgt(hi).any() {
             continue;
         }
-        if let Some(tri) = contact_triangle(&dj.pred, &dj.triangles, x, gap) {
+        let tri = match dj.kind {
+            DeformableKind::Soft => contact_triangle(&dj.pred, &dj.triangles, x, gap),
+            DeformableKind::Cloth => nearest_triangle(&dj.pred, &dj.triangles, x, gap).map(|t| t.1),
+        };
+        if let Some(tri) = tri {
             let side = Side::Triangle(j, tri, [0.0; 3]);
             push(
                 out,
