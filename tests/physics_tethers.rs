@@ -127,6 +127,7 @@ fn a_released_pin_frees_its_tethers() {
 fn a_tether_to_a_missing_particle_or_of_bad_length_is_named() {
     let mut cloth = hanging(4, 1e4, true);
     let mut stepper = Stepper::new(StepConfig::game_default()).unwrap();
+    let last = cloth.mesh.tethers.len();
     cloth.mesh.tethers.push(Tether {
         particle: 99,
         anchor: 0,
@@ -134,13 +135,14 @@ fn a_tether_to_a_missing_particle_or_of_bad_length_is_named() {
     });
     let err = stepper.step(&mut cloth.mesh).unwrap_err();
     assert!(
-        matches!(err, PhysicsError::ParticleOutOfRange { index: 99, .. }),
+        matches!(err, PhysicsError::InvalidTether { tether, .. } if tether == last),
         "{err}"
     );
+    assert!(err.to_string().contains("particle 99"), "{err}");
     cloth.mesh.tethers.pop();
     cloth.mesh.tethers[0].length = f32::NAN;
     let err = stepper.step(&mut cloth.mesh).unwrap_err();
-    assert!(err.to_string().contains("tether length"), "{err}");
+    assert!(err.to_string().contains("tether #0: length"), "{err}");
 }
 
 #[test]

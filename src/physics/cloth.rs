@@ -31,8 +31,11 @@ pub struct ClothDesc {
     pub bend: SpringKindParams,
     /// Grid coordinates `(column, row)` of pinned particles.
     pub pinned: Vec<(u32, u32)>,
-    /// Tether every particle to its 2 nearest pins at its rest distance (default true): a hanging
-    /// cloth then stretches under 10 % at any resolution instead of sagging further with every row.
+    /// Tether every particle to its 2 nearest pins at its rest distance (default true): a stiff
+    /// hanging cloth then keeps its stretch under 10 % at any resolution instead of sagging further
+    /// with every row (measured to 200x200 at k = 1e4 N/m, 1 kg). A cloth heavy for its springs
+    /// still stretches between the tether lines as its weight says (20 % on a 0.2 kg, k = 1e3
+    /// 24x24 cloth).
     pub tethers: bool,
     /// Self-collision thickness in metres (None, the default: the cloth passes through itself).
     /// About the spacing; XPBD only.

@@ -86,6 +86,13 @@ pub enum PhysicsError {
         /// How many kinds exist.
         count: usize,
     },
+    /// A tether of [`crate::physics::SpringMesh::tethers`] is invalid.
+    InvalidTether {
+        /// Its index in the list.
+        tether: usize,
+        /// What is wrong.
+        what: String,
+    },
     /// The mesh's parallel arrays disagree in length (it was edited by hand).
     InconsistentMesh {
         /// Which arrays disagree.
@@ -173,6 +180,7 @@ impl fmt::Display for PhysicsError {
                 f,
                 "triangles {first} and {second} use the same three vertices (after welding); remove one"
             ),
+            Self::InvalidTether { tether, what } => write!(f, "tether #{tether}: {what}"),
             Self::ParticleOutOfRange { index, count } => {
                 write!(f, "particle {index} does not exist (there are {count} particles)")
             }

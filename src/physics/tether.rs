@@ -21,17 +21,19 @@ pub struct Tether {
 
 /// Checks every tether's indices and length (tethers are few: once per step is cheap).
 pub(crate) fn validate(tethers: &[Tether], count: usize) -> Result<(), PhysicsError> {
-    for t in tethers {
-        for i in [t.particle, t.anchor] {
+    for (tether, t) in tethers.iter().enumerate() {
+        for (role, i) in [("particle", t.particle), ("anchor", t.anchor)] {
             if i as usize >= count {
-                return Err(PhysicsError::ParticleOutOfRange { index: i, count });
+                return Err(PhysicsError::InvalidTether {
+                    tether,
+                    what: format!("{role} {i} does not exist (there are {count} particles)"),
+                });
             }
         }
         if !(t.length.is_finite() && t.length >= 0.0) {
-            return Err(PhysicsError::InvalidParameter {
-                name: "tether length",
-                value: t.length.into(),
-                expected: "finite and >= 0",
+            return Err(PhysicsError::InvalidTether {
+                tether,
+                what: format!("length {} must be finite and >= 0 metres", t.length),
             });
         }
     }

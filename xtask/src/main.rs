@@ -52,6 +52,14 @@ fn main() -> ExitCode {
     }
 }
 
+/// The release `wobble` binary, in `CARGO_TARGET_DIR` when that is set.
+fn native_binary(root: &std::path::Path) -> String {
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"));
+    target.join("release/wobble").display().to_string()
+}
+
 /// Criterion, then the spring-rate bench of `web/bench/springs.mjs` over native and both wasm builds.
 fn bench(springs_only: bool) -> Result<(), String> {
     let root = repo_root();
@@ -67,7 +75,7 @@ fn bench(springs_only: bool) -> Result<(), String> {
     node.current_dir(&root).args([
         "web/bench/springs.mjs",
         "--native",
-        "target/release/wobble",
+        &native_binary(&root),
         "--out",
         "docs/springs.md",
     ]);
@@ -87,7 +95,7 @@ fn peers(sizes: &str) -> Result<(), String> {
     node.current_dir(&root).args([
         "web/bench/run.mjs",
         "--native",
-        "target/release/wobble",
+        &native_binary(&root),
         "--url",
         &format!("http://127.0.0.1:{}/", server.port),
         "--out",
