@@ -8,9 +8,9 @@
 use std::time::Instant;
 
 use glam::Vec3;
+use wobble::lab::peers::peer_cloth_desc;
 use wobble::physics::{
-    build_cloth, build_soft_body, ClothDesc, Environment, SoftBodyDesc, SpringKindParams,
-    StepConfig, Stepper,
+    build_cloth, build_soft_body, Environment, SoftBodyDesc, StepConfig, Stepper,
 };
 use wobble::scene::shapes::uv_sphere;
 
@@ -89,19 +89,7 @@ fn sphere(segments: u32, centre_mass: f32) {
 }
 
 fn run(n: u32, k: f32, mass: f32) {
-    let spring = |k| SpringKindParams::new(k, 0.05);
-    let desc = ClothDesc {
-        width: n,
-        height: n,
-        spacing: 2.0 / (n - 1) as f32,
-        origin: Vec3::new(-1.0, 2.0, -1.0),
-        particle_mass: mass,
-        stretch: spring(k),
-        shear: spring(0.5 * k),
-        bend: spring(0.1 * k),
-        pinned: vec![(0, 0), (n - 1, 0)],
-        ..ClothDesc::default()
-    };
+    let desc = peer_cloth_desc(n, k, mass);
     let Ok(mut cloth) = build_cloth(&desc) else {
         println!("| {n} | {k:e} | {mass:e} | build failed | | | | |");
         return;

@@ -3,29 +3,17 @@
 //! never pumps energy; a diverging step says so and is undone; exported seams weld.
 
 use glam::Vec3;
+use wobble::lab::peers::peer_cloth_desc;
 use wobble::physics::{
     build_cloth, build_soft_body, Cloth, ClothDesc, Environment, Integrator, PhysicsError,
-    SoftBodyDesc, SpringKindParams, SpringMesh, StepConfig, Stepper,
+    SoftBodyDesc, SpringMesh, StepConfig, Stepper,
 };
 use wobble::scene::shapes::{cube_grid, icosphere, uv_sphere};
 
 /// The peer bench's cloth: 2 m square, `n` x `n`, pinned at the two corners of one edge, starting
 /// horizontal, shear 0.5 k and bend 0.1 k, damping 0.05.
 fn hanging_cloth(n: u32, k: f32, particle_mass: f32) -> Cloth {
-    let spring = |k| SpringKindParams::new(k, 0.05);
-    build_cloth(&ClothDesc {
-        width: n,
-        height: n,
-        spacing: 2.0 / (n - 1) as f32,
-        origin: Vec3::new(-1.0, 2.0, -1.0),
-        particle_mass,
-        stretch: spring(k),
-        shear: spring(0.5 * k),
-        bend: spring(0.1 * k),
-        pinned: vec![(0, 0), (n - 1, 0)],
-        ..ClothDesc::default()
-    })
-    .unwrap()
+    build_cloth(&peer_cloth_desc(n, k, particle_mass)).unwrap()
 }
 
 fn fastest(mesh: &SpringMesh) -> f32 {

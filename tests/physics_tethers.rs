@@ -3,25 +3,16 @@
 //! bad tether is named, and tethers only ever take energy out.
 
 use glam::Vec3;
+use wobble::lab::peers::peer_cloth_desc;
 use wobble::physics::{
-    build_cloth, Cloth, ClothDesc, Environment, Integrator, PhysicsError, SpringKindParams,
-    StepConfig, Stepper, Tether,
+    build_cloth, Cloth, ClothDesc, Environment, Integrator, PhysicsError, StepConfig, Stepper,
+    Tether,
 };
 
 fn hanging(n: u32, k: f32, tethers: bool) -> Cloth {
-    let spring = |k| SpringKindParams::new(k, 0.05);
     build_cloth(&ClothDesc {
-        width: n,
-        height: n,
-        spacing: 2.0 / (n - 1) as f32,
-        origin: Vec3::new(-1.0, 2.0, -1.0),
-        particle_mass: 1.0 / (n * n) as f32,
-        stretch: spring(k),
-        shear: spring(0.5 * k),
-        bend: spring(0.1 * k),
-        pinned: vec![(0, 0), (n - 1, 0)],
         tethers,
-        ..ClothDesc::default()
+        ..peer_cloth_desc(n, k, 1.0 / (n * n) as f32)
     })
     .unwrap()
 }

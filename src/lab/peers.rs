@@ -37,22 +37,32 @@ pub struct PeerCloth {
     setting: PeerSetting,
 }
 
+/// The peer cloth's description with particles of `particle_mass` (the bench uses 1 kg in
+/// total; the tests and the resolution sweep vary it): `n x n`, 2 m square, horizontal at 2 m,
+/// pinned at the two corners of one edge, stretch `k`, shear `0.5 k`, bend `0.1 k`, damping 0.05,
+/// tethered.
+pub fn peer_cloth_desc(n: u32, k: f32, particle_mass: f32) -> ClothDesc {
+    let spring = |k| SpringKindParams::new(k, 0.05);
+    ClothDesc {
+        width: n,
+        height: n,
+        spacing: CLOTH_SIZE / n.saturating_sub(1).max(1) as f32,
+        origin: Vec3::new(-0.5 * CLOTH_SIZE, CLOTH_HEIGHT, -0.5 * CLOTH_SIZE),
+        particle_mass,
+        stretch: spring(k),
+        shear: spring(0.5 * k),
+        bend: spring(0.1 * k),
+        pinned: vec![(0, 0), (n.saturating_sub(1), 0)],
+        ..ClothDesc::default()
+    }
+}
+
 impl PeerCloth {
     /// Builds the cloth and its stepper (1/60 s frames).
     pub fn new(n: u32, k: f32, setting: PeerSetting) -> Result<Self, PhysicsError> {
-        let spring = |k| SpringKindParams::new(k, 0.05);
         let cloth = build_cloth(&ClothDesc {
-            width: n,
-            height: n,
-            spacing: CLOTH_SIZE / n.saturating_sub(1).max(1) as f32,
-            origin: Vec3::new(-0.5 * CLOTH_SIZE, CLOTH_HEIGHT, -0.5 * CLOTH_SIZE),
-            particle_mass: CLOTH_MASS / (n * n) as f32,
-            stretch: spring(k),
-            shear: spring(0.5 * k),
-            bend: spring(0.1 * k),
-            pinned: vec![(0, 0), (n.saturating_sub(1), 0)],
             tethers: setting.tethers,
-            ..ClothDesc::default()
+            ..peer_cloth_desc(n, k, CLOTH_MASS / (n * n) as f32)
         })?;
         let stepper = Stepper::new(StepConfig {
             substeps: setting.substeps,
