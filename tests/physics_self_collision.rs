@@ -1,5 +1,5 @@
-//! Cloth self-collision: a strip dropped onto the ground heaps up in layers that keep their
-//! thickness apart, where the same strip without it collapses into itself; bad settings are named.
+//! Cloth self-collision: a strip folded in three and dropped onto the ground keeps its layers
+//! apart, where the same strip without it collapses into itself; bad settings are named.
 
 use glam::Vec3;
 use wobble::physics::world::{DeformableDesc, Material, PlaneDesc, World, WorldConfig};
@@ -11,7 +11,7 @@ use wobble::physics::{
 const THICKNESS: f32 = 0.015;
 const SPACING: f32 = 0.02;
 
-/// A 16 x 48 strip hanging straight down from 1 m, free, so it falls and folds onto itself.
+/// A 16 x 48 strip, free (the heap test folds it before dropping it).
 fn strip(self_collision: bool) -> Cloth {
     build_cloth(&ClothDesc {
         width: 16,
@@ -43,11 +43,33 @@ fn closest_far_pair(pos: &[Vec3], rest: &[Vec3]) -> f32 {
     best
 }
 
-/// Drops the strip on a ground plane for 2 s; the closest far pair over the run and the highest
-/// particle at the end.
+/// Folds the strip like paper into three layers along its length, one spacing apart, just
+/// above the ground: without self-collision the upper layers fall through the lower ones.
+fn fold_in_three(pos: &mut [Vec3]) {
+    let rows = pos.len() / 16;
+    let layer_rows = rows.div_ceil(3);
+    for (k, p) in pos.iter_mut().enumerate() {
+        let (row, col) = (k / 16, k % 16);
+        let (layer, t) = (row / layer_rows, row % layer_rows);
+        let along = if layer % 2 == 0 {
+            t
+        } else {
+            layer_rows - 1 - t
+        };
+        *p = Vec3::new(
+            col as f32 * SPACING,
+            0.05 + layer as f32 * SPACING,
+            along as f32 * SPACING,
+        );
+    }
+}
+
+/// Drops the folded strip on a ground plane for 2 s; the closest far pair over the run and the
+/// highest particle at the end.
 fn drop_on_ground(self_collision: bool) -> (f32, f32) {
-    let cloth = strip(self_collision);
+    let mut cloth = strip(self_collision);
     let rest = cloth.mesh.particles.pos.clone();
+    fold_in_three(&mut cloth.mesh.particles.pos);
     let mut world = World::new(WorldConfig {
         sleep_time: None,
         ..WorldConfig::default()
@@ -64,14 +86,12 @@ fn drop_on_ground(self_collision: bool) -> (f32, f32) {
         .add_deformable(DeformableDesc::cloth(cloth, 0.005, Material::DEFAULT))
         .unwrap();
     let mut closest = f32::MAX;
-    for frame in 0..120 {
+    for _ in 0..120 {
         world.step(1.0 / 60.0).unwrap();
-        if frame % 10 == 9 {
-            closest = closest.min(closest_far_pair(
-                &world.mesh(h).unwrap().particles.pos,
-                &rest,
-            ));
-        }
+        closest = closest.min(closest_far_pair(
+            &world.mesh(h).unwrap().particles.pos,
+            &rest,
+        ));
     }
     let top = world
         .mesh(h)
@@ -85,9 +105,10 @@ fn drop_on_ground(self_collision: bool) -> (f32, f32) {
 }
 
 #[test]
-fn a_strip_dropped_on_the_ground_heaps_in_layers_instead_of_collapsing_into_itself() {
+fn a_folded_strip_dropped_on_the_ground_keeps_its_layers_instead_of_collapsing_into_itself() {
     let (with, top_with) = drop_on_ground(true);
     let (without, _) = drop_on_ground(false);
+    println!("closest far pair {with} m with, {without} m without; heap {top_with} m tall");
     // Layers stay apart (the push is one projection per substep, so allow some squeeze) ...
     assert!(
         with >= 0.5 * THICKNESS,

@@ -61,7 +61,8 @@ impl std::fmt::Display for BodyError {
 
 impl std::error::Error for BodyError {}
 
-fn jelly(world: &mut World, desc: &JellyDesc) -> Result<Deformable, WorldError> {
+/// Adds one jelly built the game's way (welded shape, springs from `stiffness`, 2 cm skin).
+pub fn add_jelly(world: &mut World, desc: &JellyDesc) -> Result<Deformable, WorldError> {
     let shape = match desc.shape {
         JellyShape::Cube => shapes::cube_grid(3),
         JellyShape::Ball => shapes::icosphere(2),
@@ -153,7 +154,7 @@ fn cloth(world: &mut World, desc: &ClothSheetDesc) -> Result<Deformable, WorldEr
 pub fn add_bodies(world: &mut World, scene: &SceneDesc) -> Result<Vec<Deformable>, BodyError> {
     let mut list = Vec::with_capacity(scene.jellies.len() + scene.cloths.len());
     for (i, j) in scene.jellies.iter().enumerate() {
-        list.push(jelly(world, j).map_err(|error| BodyError {
+        list.push(add_jelly(world, j).map_err(|error| BodyError {
             body: format!("jellies[{i}]"),
             error,
         })?);

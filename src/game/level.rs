@@ -78,7 +78,7 @@ pub fn build_level(scene: &SceneDesc) -> Result<(World, Option<TerrainGrid>), Bo
     }
     for (i, b) in scene.boxes.iter().enumerate() {
         world
-            .add_trimesh(&box_mesh(b))
+            .add_trimesh(&box_collider(b))
             .map_err(named(&format!("boxes[{i}]")))?;
     }
     for (i, s) in scene.spheres.iter().enumerate() {
@@ -97,7 +97,7 @@ pub fn build_level(scene: &SceneDesc) -> Result<(World, Option<TerrainGrid>), Bo
 }
 
 /// A box as 8 corners and 12 outward triangles (the physics unit cube, placed).
-fn box_mesh(b: &BoxDesc) -> TriMeshDesc {
+pub fn box_collider(b: &BoxDesc) -> TriMeshDesc {
     let half = Vec3::from_array(b.half_extents);
     let rotation = Quat::from_rotation_y(b.yaw_degrees.to_radians());
     let centre = Vec3::from_array(b.centre);
@@ -129,7 +129,7 @@ mod tests {
             color: [0.5; 3],
             casts_shadow: true,
         };
-        let mesh = box_mesh(&b);
+        let mesh = box_collider(&b);
         let centre = Vec3::from_array(b.centre);
         for t in &mesh.triangles {
             let [a, p, q] = t.map(|i| mesh.vertices[i as usize]);

@@ -7,10 +7,10 @@ mod input;
 mod level;
 
 pub use balls::Ball;
-pub use bodies::{BodyError, Deformable};
+pub use bodies::{add_jelly, BodyError, Deformable};
 pub use camera::OrbitCamera;
 pub use input::InputState;
-pub use level::world_config;
+pub use level::{box_collider, world_config};
 
 use crate::physics::world::World;
 use crate::physics::{hash_vec3s, HASH_SEED};

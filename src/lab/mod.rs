@@ -2,6 +2,7 @@
 //! markdown report (`cargo run --release -- lab --out docs/lab`).
 
 pub mod peers;
+pub mod pile;
 mod problems;
 mod report;
 mod soak;

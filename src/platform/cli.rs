@@ -20,7 +20,9 @@ const USAGE: &str = "usage:
       GPU ms per pass and wall ms per frame of each scene, shadow volumes and shadow maps
   wobble peers cloth --n N --k K --substeps S --iterations I --tethers 0|1 [--runs R] [--frames F]
   wobble peers sphere|heap [--runs R] [--frames F]
-      one native case of the Bullet side-by-side bench as JSON (`cargo xtask peers` runs them all)";
+      one native case of the Bullet side-by-side bench as JSON (`cargo xtask peers` runs them all)
+  wobble pile [--cubes N] [--seconds S] [--every E]
+      the game's jelly cubes dropped into a walled pen: contacts, cost and penetration every E s";
 
 /// Runs the command line; returns the exit code.
 pub fn main() -> i32 {
@@ -35,6 +37,7 @@ pub fn main() -> i32 {
             args.get(1).map(String::as_str),
             &Flags::parse(&args[2.min(args.len())..]),
         ),
+        Some("pile") => pile(&Flags::parse(&args[1..])),
         Some("help" | "--help" | "-h") => {
             println!("{USAGE}");
             Ok(())
@@ -210,6 +213,18 @@ fn peers(problem: Option<&str>, flags: &Result<Flags<'_>, String>) -> Result<(),
     };
     println!("{json}");
     Ok(())
+}
+
+fn pile(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
+    let flags = flags.as_ref().map_err(Clone::clone)?;
+    let cubes = flags.number("cubes")?.unwrap_or(200);
+    let seconds = flags.number("seconds")?.unwrap_or(3.0);
+    let every = flags.number("every")?.unwrap_or(0.25);
+    let ok = (1..=5000).contains(&cubes) && seconds > 0.0 && seconds <= 600.0 && every > 0.0;
+    if !ok {
+        return Err("pile: --cubes 1..=5000, --seconds in (0, 600], --every > 0".to_owned());
+    }
+    super::pile_native::run(cubes, seconds, every)
 }
 
 /// Steps of the determinism run when `--steps` is not given.

@@ -10,6 +10,8 @@ pub mod cli;
 pub mod headless;
 #[cfg(not(target_arch = "wasm32"))]
 mod peers_native;
+#[cfg(not(target_arch = "wasm32"))]
+mod pile_native;
 #[cfg(target_arch = "wasm32")]
 mod web;
 #[cfg(target_arch = "wasm32")]

@@ -226,11 +226,9 @@ pub(crate) struct Scratch {
     pub(crate) lambda: Vec<f32>,
     /// XPBD: position and substep displacement of each particle as SIMD-width vectors.
     pub(crate) xd: Vec<[Vec3A; 2]>,
-    /// XPBD: the solve order, its batches and tail packed for the current step, and the
-    /// batches' multipliers (the tail's are `lambda`).
+    /// XPBD: the solve order, its batches packed for the current step, and their multipliers.
     pub(crate) layout: xpbd::Layout,
     pub(crate) batches: Vec<xpbd::Batch>,
-    pub(crate) tail: Vec<xpbd::Packed>,
     pub(crate) lambda4: Vec<wide::f32x4>,
     /// XPBD self-collision: the particle hash and this substep's touching pairs.
     pub(crate) pairs: crate::physics::self_collision::Pairs,

@@ -7,10 +7,10 @@
 //! backward one has real eigenvalues in [0, 1), so the product stays below 1 at any stiffness,
 //! mass and node degree.
 //!
-//! Speed: springs are greedily coloured so that no two springs of one colour share a particle,
-//! then solved four of a colour at a time in SIMD lanes (`wide::f32x4`: SSE2 natively, simd128 in
-//! the browser, plain arrays elsewhere, the same IEEE operations everywhere, so every build takes
-//! the same path bit for bit). Springs left without a colour are solved one by one after them.
+//! Speed: springs are packed in batches of four that share no particle and solved a batch at a
+//! time in SIMD lanes (`wide::f32x4`: SSE2 natively, simd128 in the browser, plain arrays
+//! elsewhere, the same IEEE operations everywhere, so every build takes the same path bit for
+//! bit).
 
 use glam::{Vec3, Vec3A};
 use wide::f32x4;
@@ -24,20 +24,17 @@ const SELF_COLLISION_PASSES: usize = 2;
 
 /// Springs per SIMD batch.
 const LANES: usize = 4;
-/// Colours tried before a spring goes to the one-by-one tail.
-const COLOURS: usize = 64;
 /// Lane marker for padding (its spring index).
 const PAD: u32 = u32::MAX;
 
-/// Which spring each lane of each batch solves (`PAD` for padding) and the uncoloured tail, in
-/// solve order; built when the mesh's shape changes.
+/// Which spring each lane of each batch solves (`PAD` for padding), in solve order; built when
+/// the mesh's shape changes.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Layout {
     batches: Vec<[u32; LANES]>,
-    tail: Vec<u32>,
 }
 
-/// Four springs of one colour as the solver reads them, everything constant over a step
+/// Four springs that share no particle as the solver reads them, everything constant over a step
 /// precomputed: ends, rest length, end weights, compliance, damping and the update's denominator.
 /// Padding and inactive springs have zero weights and denominator.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -52,7 +49,7 @@ pub(crate) struct Batch {
     inv_denom: f32x4,
 }
 
-/// One spring in the same terms, for the tail.
+/// One spring in the same terms, before it is put in its lane.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub(crate) struct Packed {
     a: u32,
@@ -65,56 +62,77 @@ pub(crate) struct Packed {
     inv_denom: f32,
 }
 
-/// Springs coloured together: a block this size touches a few hundred particles, which stay in
-/// the L1 cache while its colours are solved one after another.
+/// Springs packed together: a block this size touches a few hundred particles, which stay in
+/// the L1 cache while its batches are solved one after another.
 const BLOCK: usize = 1024;
 
-/// Greedy colouring of each block of consecutive springs (the builders emit springs near each
-/// other in memory, so a block is a patch of the mesh), batches of four per colour, and the step's
-/// buffers sized to match.
+/// Packs each block of consecutive springs (the builders emit springs near each other in memory,
+/// so a block is a patch of the mesh) into batches of four that share no particle, and sizes the
+/// step's buffers to match.
+///
+/// First fit in order of falling end degree: the springs of the busiest particle (a soft body's
+/// centre, tied to every surface particle) each open a batch, and the rest fill the lanes left.
+/// A plain colouring would give every centre spring a colour of its own and leave its batches
+/// three-quarters padding: a 57-particle jelly cube solved at a third of the lane rate.
 pub(crate) fn layout(mesh: &SpringMesh, s: &mut Scratch) {
     let n = mesh.particles.len();
     let ends = &mesh.springs.ends;
-    let mut used = vec![0u64; n];
-    let mut by_colour: Vec<Vec<u32>> = vec![Vec::new(); COLOURS];
+    let mut degree = vec![0u32; n];
+    let mut order: Vec<u32> = Vec::with_capacity(BLOCK);
+    // Open batches of the block: lanes filled and the particles they touch.
+    let mut open: Vec<(usize, [u32; 2 * LANES])> = Vec::new();
     let l = &mut s.layout;
     l.batches.clear();
-    l.tail.clear();
     for start in (0..ends.len()).step_by(BLOCK) {
         let block = start..(start + BLOCK).min(ends.len());
         for i in block.clone() {
-            let [a, b] = ends[i].map(|e| e as usize);
-            let c = (!(used[a] | used[b])).trailing_zeros() as usize;
-            if c < COLOURS {
-                used[a] |= 1 << c;
-                used[b] |= 1 << c;
-                by_colour[c].push(i as u32);
-            } else {
-                l.tail.push(i as u32);
+            for e in ends[i] {
+                degree[e as usize] += 1;
             }
         }
-        for group in &mut by_colour {
-            for chunk in group.chunks(LANES) {
-                let mut lanes = [PAD; LANES];
-                lanes[..chunk.len()].copy_from_slice(chunk);
-                l.batches.push(lanes);
-            }
-            group.clear();
+        let busiest = |i: u32| {
+            ends[i as usize]
+                .map(|e| degree[e as usize])
+                .into_iter()
+                .max()
+        };
+        order.clear();
+        order.extend(block.clone().map(|i| i as u32));
+        order.sort_by_key(|&i| (std::cmp::Reverse(busiest(i)), i));
+        let first = l.batches.len();
+        open.clear();
+        for &i in &order {
+            let [a, b] = ends[i as usize];
+            let free = |(filled, touched): &(usize, [u32; 2 * LANES])| {
+                *filled < LANES && !touched[..2 * filled].iter().any(|&t| t == a || t == b)
+            };
+            let k = match open.iter().position(free) {
+                Some(k) => k,
+                None => {
+                    open.push((0, [PAD; 2 * LANES]));
+                    l.batches.push([PAD; LANES]);
+                    open.len() - 1
+                }
+            };
+            let (filled, touched) = &mut open[k];
+            l.batches[first + k][*filled] = i;
+            touched[2 * *filled] = a;
+            touched[2 * *filled + 1] = b;
+            *filled += 1;
         }
         for i in block {
             for e in ends[i] {
-                used[e as usize] = 0;
+                degree[e as usize] = 0;
             }
         }
     }
     s.batches.resize(l.batches.len(), Batch::default());
     s.lambda4.resize(l.batches.len(), f32x4::ZERO);
-    s.tail.resize(l.tail.len(), Packed::default());
     // One spare entry: padding lanes point at it.
     s.xd.resize(n + 1, [Vec3A::ZERO; 2]);
 }
 
-/// Fills the batches and the tail with the springs' constants for substeps of `h` (once per step,
+/// Fills the batches with the springs' constants for substeps of `h` (once per step,
 /// so edits between steps are honoured). Inactive springs (zero stiffness or both ends fixed) get
 /// zero weights and move nothing.
 pub(crate) fn pack(mesh: &SpringMesh, s: &mut Scratch, h: f32) {
@@ -145,9 +163,6 @@ pub(crate) fn pack(mesh: &SpringMesh, s: &mut Scratch, h: f32) {
             gamma: f32x4::from_array(p.map(|p| p.gamma)),
             inv_denom: f32x4::from_array(p.map(|p| p.inv_denom)),
         };
-    }
-    for (t, &i) in s.tail.iter_mut().zip(&s.layout.tail) {
-        *t = packed(mesh, consts, i as usize);
     }
 }
 
@@ -222,17 +237,9 @@ pub(super) fn substep(mesh: &mut SpringMesh, config: &StepConfig, s: &mut Scratc
     }
     p.force.fill(Vec3::ZERO);
     s.lambda4.fill(f32x4::ZERO);
-    let tail_lambda = &mut s.lambda[..s.tail.len()];
-    tail_lambda.fill(0.0);
     for _ in 0..config.xpbd_iterations {
         for (batch, lambda) in s.batches.iter().zip(s.lambda4.iter_mut()) {
             project4(batch, lambda, xd);
-        }
-        for (sp, lambda) in s.tail.iter().zip(tail_lambda.iter_mut()) {
-            project(sp, lambda, xd);
-        }
-        for (sp, lambda) in s.tail.iter().zip(tail_lambda.iter_mut()).rev() {
-            project(sp, lambda, xd);
         }
         for (batch, lambda) in s.batches.iter().zip(s.lambda4.iter_mut()).rev() {
             project4(batch, lambda, xd);
@@ -310,6 +317,7 @@ fn vector(v: f32x4) -> Vec3A {
 
 /// Projects one spring: the XPBD update of its multiplier and both ends.
 #[inline(always)]
+#[allow(dead_code)]
 fn project(sp: &Packed, lambda: &mut f32, xd: &mut [[Vec3A; 2]]) {
     let (a, b) = (sp.a as usize, sp.b as usize);
     let ([xa, da], [xb, db]) = (xd[a], xd[b]);

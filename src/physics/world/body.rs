@@ -4,6 +4,7 @@
 use glam::Vec3;
 
 use super::desc::{DeformableKind, Material};
+use super::tri_tree::TriTree;
 use crate::physics::quadtree::ObjectId;
 use crate::physics::{SpringMesh, Stepper};
 
@@ -26,6 +27,12 @@ pub(crate) struct Deformable {
     /// Spacing at which static edges are sampled against this body's faces: half its shortest
     /// surface edge at rest.
     pub feature_spacing: f32,
+    /// Box tree over `triangles`, fitted to `pred`.
+    pub tree: TriTree,
+    /// Fastest particle at the prediction (m/s), for bounding the motion left in the step.
+    pub speed: f32,
+    /// Contacts per particle in this substep (counted for [`super::StepStats`], then cleared).
+    pub contact_count: Vec<u16>,
 }
 
 /// A rigid ball.
@@ -87,6 +94,7 @@ impl Body {
             Shape::Deformable(d) => {
                 let p = &d.mesh.particles;
                 let (mut lo, mut hi) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
+                let mut speed2 = 0.0f32;
                 // `World::mesh_mut` may have changed the particle count.
                 d.pred.resize(p.len(), Vec3::ZERO);
                 d.start.clear();
@@ -95,12 +103,16 @@ impl Body {
                     p.pos.iter().zip(&p.vel).zip(&p.inv_mass).zip(&mut d.pred)
                 {
                     let g = if w > 0.0 { gravity } else { Vec3::ZERO };
-                    *pred = *x + (*v + g * h) * h;
+                    let v = *v + g * h;
+                    speed2 = speed2.max(v.length_squared());
+                    *pred = *x + v * h;
                     lo = lo.min(*x).min(*pred);
                     hi = hi.max(*x).max(*pred);
                 }
                 self.centre = (lo + hi) * 0.5;
                 self.radius = (hi - lo).length() * 0.5 + d.thickness + margin;
+                d.tree.refit(&d.pred);
+                d.speed = speed2.sqrt();
             }
             Shape::Ball(b) => {
                 b.start = b.pos;
@@ -114,6 +126,15 @@ impl Body {
                 self.centre = (c.pos + c.pred) * 0.5;
                 self.radius = (c.pred - c.pos).length() * 0.5 + c.half_height + c.radius + margin;
             }
+        }
+    }
+
+    /// How far any particle can move in `t` seconds from the prediction on (gravity included,
+    /// doubled against springs and contacts speeding it up); 0 for balls and capsules.
+    pub fn travel(&self, t: f32, gravity: f32) -> f32 {
+        match &self.shape {
+            Shape::Deformable(d) => 2.0 * (d.speed * t + gravity * t * t),
+            _ => 0.0,
         }
     }
 

@@ -254,6 +254,11 @@ pub struct StepStats {
     pub soft_soft_pairs: u64,
     /// Pairs the narrow phase skipped by design (cloth against cloth), summed over substeps.
     pub pairs_skipped: u64,
+    /// Particles kept as candidates of deformable pairs (searched once per pair and step).
+    pub candidate_particles: u64,
+    /// Most contacts any one particle had in one substep (at most one per static collider and one
+    /// per other body near it).
+    pub max_contacts_per_particle: u32,
     /// Contacts collected in stage 3, summed over substeps.
     pub contacts: u64,
     /// Contacts that bounced in stage 4, summed over substeps.

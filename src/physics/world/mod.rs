@@ -12,6 +12,7 @@ mod desc;
 mod geometry;
 mod narrow;
 mod statics;
+mod tri_tree;
 
 pub use desc::{
     CapsuleDesc, DeformableDesc, DeformableKind, HeightfieldDesc, Material, PlaneDesc, SphereDesc,
@@ -74,6 +75,10 @@ pub struct World {
     tree: Quadtree,
     contacts: Vec<Contact>,
     pairs: Vec<(u32, u32)>,
+    /// Deformable pairs met in this step, sorted, with their candidate particles' ranges in
+    /// `candidate_particles` (`i`'s in `start..split`, `j`'s in `split..end`).
+    candidates: Vec<step::PairCandidates>,
+    candidate_particles: Vec<narrow::Candidate>,
     found: Vec<u32>,
     awake: Vec<u32>,
     stats: StepStats,
@@ -103,6 +108,8 @@ impl World {
             tree: Quadtree::new(&config.quadtree)?,
             contacts: Vec::new(),
             pairs: Vec::new(),
+            candidates: Vec::new(),
+            candidate_particles: Vec::new(),
             found: Vec::new(),
             awake: Vec::new(),
             stats: StepStats::default(),
@@ -188,6 +195,9 @@ impl World {
             .fold(f32::MAX, f32::min);
         let feature_spacing = (0.5 * shortest).max(desc.thickness);
         let shape = Shape::Deformable(Box::new(Deformable {
+            tree: tri_tree::TriTree::new(x, &desc.triangles),
+            speed: 0.0,
+            contact_count: vec![0; n],
             pred: desc.mesh.particles.pos.clone(),
             start: desc.mesh.particles.pos.clone(),
             good: desc.mesh.particles.pos.clone(),

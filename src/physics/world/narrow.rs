@@ -3,11 +3,10 @@
 
 use glam::Vec3;
 
-use super::body::{Body, Shape};
+use super::body::{Body, Deformable, Shape};
 use super::contact::{evaluate, start_velocity, Contact, Side};
 use super::desc::{DeformableKind, StepStats};
-use super::geometry::closest_on_segment;
-use super::geometry::closest_on_triangle;
+use super::geometry::{closest_on_segment, closest_on_triangle};
 use super::statics::{Static, StaticCollider, TriMesh};
 
 /// Tries one contact; keeps it when the surfaces are within `reach` at the prediction.
@@ -81,6 +80,24 @@ pub(crate) fn body_vs_statics(
     }
 }
 
+/// A particle that may touch another body during this step, the triangle of that body it
+/// touched last (`NO_TRIANGLE` when none), and, when it touched none, how much closer it can come
+/// before it must be searched again (metres).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Candidate {
+    pub particle: u32,
+    pub triangle: [u32; 3],
+    pub clearance: f32,
+}
+
+/// No triangle remembered.
+const NO_TRIANGLE: [u32; 3] = [u32::MAX; 3];
+
+/// Particles of `i` that may touch `j` during a pair's substeps: for two deformables, the
+/// candidates of [`candidates`] (`i`'s against `j`, then `j`'s against `i`), and how far the two
+/// bodies' particles can move towards each other in this substep.
+pub(crate) type PairCandidates<'a> = (&'a mut [Candidate], &'a mut [Candidate], f32);
+
 /// Contacts between bodies `i` and `j` (bounding spheres overlap).
 pub(crate) fn pair(
     out: &mut Vec<Contact>,
@@ -89,26 +106,23 @@ pub(crate) fn pair(
     (i, j): (u32, u32),
     reach: f32,
     stats: &mut StepStats,
+    (ci, cj, motion): PairCandidates<'_>,
 ) {
     let (bi, bj) = (&bodies[i as usize], &bodies[j as usize]);
     match (&bi.shape, &bj.shape) {
         (Shape::Deformable(di), Shape::Deformable(dj)) => {
             match (di.kind, dj.kind) {
-                (DeformableKind::Soft, DeformableKind::Soft) => {
-                    stats.soft_soft_pairs += 1;
-                    particles_vs_surface(out, bodies, statics, i, j, reach);
-                    particles_vs_surface(out, bodies, statics, j, i, reach);
-                }
                 // Cloth particles drape over the soft body's skin, and soft particles rest on
                 // the sheet's triangles (two-sided: the sheet has no inside), so a jelly smaller
                 // than the cloth's spacing cannot fall between its particles.
-                (DeformableKind::Cloth, DeformableKind::Soft) => {
-                    particles_vs_surface(out, bodies, statics, i, j, reach);
-                    particles_vs_surface(out, bodies, statics, j, i, reach);
-                }
-                (DeformableKind::Soft, DeformableKind::Cloth) => {
-                    particles_vs_surface(out, bodies, statics, j, i, reach);
-                    particles_vs_surface(out, bodies, statics, i, j, reach);
+                (DeformableKind::Soft, DeformableKind::Soft)
+                | (DeformableKind::Cloth, DeformableKind::Soft)
+                | (DeformableKind::Soft, DeformableKind::Cloth) => {
+                    if (di.kind, dj.kind) == (DeformableKind::Soft, DeformableKind::Soft) {
+                        stats.soft_soft_pairs += 1;
+                    }
+                    particles_vs_surface(out, bodies, statics, (i, j), ci, reach, motion);
+                    particles_vs_surface(out, bodies, statics, (j, i), cj, reach, motion);
                 }
                 (DeformableKind::Cloth, DeformableKind::Cloth) => stats.pairs_skipped += 1,
             }
@@ -120,7 +134,7 @@ pub(crate) fn pair(
             }
         }
         (Shape::Ball(_) | Shape::Capsule(_), Shape::Deformable(_)) => {
-            pair(out, bodies, statics, (j, i), reach, stats);
+            pair(out, bodies, statics, (j, i), reach, stats, (cj, ci, motion));
         }
         (Shape::Ball(_), Shape::Ball(_) | Shape::Capsule(_)) => {
             push(out, bodies, statics, Side::Ball(i), side_of(bj, j), reach);
@@ -132,6 +146,56 @@ pub(crate) fn pair(
     }
 }
 
+/// Whether the narrow phase of a pair reads particle candidates (two deformables, not both cloth).
+pub(crate) fn uses_candidates(bodies: &[Body], (i, j): (u32, u32)) -> bool {
+    match (&bodies[i as usize].shape, &bodies[j as usize].shape) {
+        (Shape::Deformable(a), Shape::Deformable(b)) => {
+            (a.kind, b.kind) != (DeformableKind::Cloth, DeformableKind::Cloth)
+        }
+        _ => false,
+    }
+}
+
+/// Appends the particles of `i` that can touch `j`'s surface before the step ends: those within
+/// `travel` (both bodies' motion bound for the rest of the step) plus the skins and `reach` of it
+/// at the prediction, and, for a closed `j`, those inside it. Found once per step and pair, so the
+/// substeps test a handful of particles instead of every particle in `j`'s box.
+pub(crate) fn candidates(
+    bodies: &[Body],
+    (i, j): (u32, u32),
+    reach: f32,
+    travel: f32,
+    out: &mut Vec<Candidate>,
+) {
+    let (Shape::Deformable(di), Shape::Deformable(dj)) =
+        (&bodies[i as usize].shape, &bodies[j as usize].shape)
+    else {
+        return;
+    };
+    let gap = di.thickness + dj.thickness + reach + travel;
+    let (lo, hi) = dj.tree.bounds();
+    let (plo, phi) = (lo - Vec3::splat(gap), hi + Vec3::splat(gap));
+    for (p, &x) in di.pred.iter().enumerate() {
+        if x.cmplt(plo).any() || x.cmpgt(phi).any() {
+            continue;
+        }
+        let near = dj.tree.nearest(&dj.pred, x, gap).is_some();
+        let inside = || {
+            dj.kind == DeformableKind::Soft
+                && x.cmpge(lo).all()
+                && x.cmple(hi).all()
+                && inside_closed(&dj.pred, &dj.triangles, x)
+        };
+        if near || inside() {
+            out.push(Candidate {
+                particle: p as u32,
+                triangle: NO_TRIANGLE,
+                clearance: 0.0,
+            });
+        }
+    }
+}
+
 fn side_of(body: &Body, index: u32) -> Side {
     match body.shape {
         Shape::Capsule(_) => Side::Capsule(index),
@@ -139,99 +203,131 @@ fn side_of(body: &Body, index: u32) -> Side {
     }
 }
 
-/// Particles of body `i` against the surface triangles of body `j`: for each particle inside
-/// `j`'s bounding sphere, the nearest triangle point (face, edge or vertex) becomes a contact.
-/// A soft `j` is closed (a particle found inside is pushed out); a cloth `j` is an open sheet
-/// (only triangles within reach count).
+/// Candidate particles of body `i` against the surface triangles of body `j`: for each one near
+/// `j`, the nearest triangle point (face, edge or vertex) becomes a contact. A soft `j` is closed
+/// (a particle found inside is pushed out); a cloth `j` is an open sheet (only triangles within
+/// reach count).
+///
+/// Contacts persist: a particle whose closest point is still inside the face it touched in the
+/// last substep, within reach, keeps that face without a search (a resting heap re-finds almost
+/// every contact this way). A particle the search found clear of `j` by more than the reach is
+/// not searched again until the bodies' motion (`motion` per substep) could have closed the
+/// clearance. Only a particle that slid to the face's border or ran out of clearance searches.
 fn particles_vs_surface(
     out: &mut Vec<Contact>,
     bodies: &[Body],
     statics: &[StaticCollider],
-    i: u32,
-    j: u32,
+    (i, j): (u32, u32),
+    candidates: &mut [Candidate],
     reach: f32,
+    motion: f32,
 ) {
     let (Shape::Deformable(di), Shape::Deformable(dj)) =
         (&bodies[i as usize].shape, &bodies[j as usize].shape)
     else {
         return;
     };
-    let bj = &bodies[j as usize];
     let gap = di.thickness + dj.thickness + reach;
-    let (lo, hi) = padded_bounds(&dj.pred, gap);
-    for (p, &x) in di.pred.iter().enumerate() {
-        let r = bj.radius + gap;
-        if (x - bj.centre).length_squared() > r * r || x.cmplt(lo).any() || x.cmpgt(hi).any() {
+    // Searching a little further buys substeps without a search.
+    let slack = gap.max(4.0 * motion);
+    for c in candidates {
+        let p = c.particle;
+        let Some(&x) = di.pred.get(p as usize) else {
             continue;
-        }
-        let tri = match dj.kind {
-            DeformableKind::Soft => contact_triangle(&dj.pred, &dj.triangles, x, gap),
-            DeformableKind::Cloth => nearest_triangle(&dj.pred, &dj.triangles, x, gap).map(|t| t.1),
         };
+        if c.triangle == NO_TRIANGLE {
+            c.clearance -= motion;
+            if c.clearance > 0.0 {
+                continue;
+            }
+        }
+        let tri = if still_on_face(dj, c.triangle, x, gap) {
+            Some(c.triangle)
+        } else {
+            match touch(dj, x, gap, slack) {
+                Touch::Contact(tri) => Some(tri),
+                Touch::Clear(clearance) => {
+                    c.clearance = clearance;
+                    None
+                }
+            }
+        };
+        c.triangle = tri.unwrap_or(NO_TRIANGLE);
         if let Some(tri) = tri {
             let side = Side::Triangle(j, tri, [0.0; 3]);
-            push(
-                out,
-                bodies,
-                statics,
-                Side::Particle(i, p as u32),
-                side,
-                f32::MAX,
-            );
+            push(out, bodies, statics, Side::Particle(i, p), side, f32::MAX);
         }
     }
 }
 
-/// The triangle `x` touches: the nearest one within `gap`, or, when `x` is inside the closed
-/// surface (the skin was crossed), the nearest one at any distance.
-fn contact_triangle(pos: &[Vec3], triangles: &[[u32; 3]], x: Vec3, gap: f32) -> Option<[u32; 3]> {
-    match nearest_triangle(pos, triangles, x, gap) {
+/// What a search of a deformable's triangles found for one point.
+enum Touch {
+    /// The triangle the point touches.
+    Contact([u32; 3]),
+    /// Outside and clear of every triangle by more than the reach, by at least this much.
+    Clear(f32),
+}
+
+/// The triangle of deformable `d` that `x` touches: the nearest one within `gap`, or, when `x`
+/// is inside a soft body's closed surface (the skin was crossed), the nearest one at any
+/// distance. Otherwise how far beyond `gap` the nearest triangle is, up to `slack`.
+fn touch(d: &Deformable, x: Vec3, gap: f32, slack: f32) -> Touch {
+    let (lo, hi) = d.tree.bounds();
+    let pad = Vec3::splat(gap + slack);
+    if x.cmplt(lo - pad).any() || x.cmpgt(hi + pad).any() {
+        return Touch::Clear(slack);
+    }
+    let found = d.tree.nearest(&d.pred, x, gap + slack);
+    if let Some((d2, tri)) = found {
+        if d2 <= gap * gap {
+            return Touch::Contact(tri);
+        }
+    }
+    let inside = || {
+        d.kind == DeformableKind::Soft
+            && x.cmpge(lo).all()
+            && x.cmple(hi).all()
+            && inside_closed(&d.pred, &d.triangles, x)
+    };
+    if inside() {
+        return match found {
+            Some((_, tri)) => Touch::Contact(tri),
+            None => d
+                .tree
+                .nearest(&d.pred, x, f32::INFINITY)
+                .map_or(Touch::Clear(0.0), |(_, tri)| Touch::Contact(tri)),
+        };
+    }
+    Touch::Clear(found.map_or(slack, |(d2, _)| d2.sqrt() - gap))
+}
+
+/// Whether `x` still projects inside the face of `tri` (not onto its border), within `gap` of it
+/// on either side: then it is the face the search would find on a convex patch.
+fn still_on_face(d: &Deformable, tri: [u32; 3], x: Vec3, gap: f32) -> bool {
+    if tri == NO_TRIANGLE {
+        return false;
+    }
+    let [a, b, c] = tri.map(|k| d.pred[k as usize]);
+    let (q, w) = closest_on_triangle(x, a, b, c);
+    w.iter().all(|&w| w > 1e-3) && (x - q).length_squared() <= gap * gap
+}
+
+/// The triangle of soft body `d` that `x` touches: the nearest one within `gap`, or, when `x` is
+/// inside the closed surface (the skin was crossed), the nearest one at any distance.
+fn contact_triangle(d: &Deformable, x: Vec3, gap: f32) -> Option<[u32; 3]> {
+    let (lo, hi) = d.tree.bounds();
+    match d.tree.nearest(&d.pred, x, gap) {
         Some((_, tri)) => Some(tri),
-        None if inside_closed(pos, triangles, x) => {
-            nearest_triangle(pos, triangles, x, f32::INFINITY).map(|(_, tri)| tri)
+        None if x.cmpge(lo).all()
+            && x.cmple(hi).all()
+            && inside_closed(&d.pred, &d.triangles, x) =>
+        {
+            d.tree
+                .nearest(&d.pred, x, f32::INFINITY)
+                .map(|(_, tri)| tri)
         }
         None => None,
     }
-}
-
-/// The triangle nearest `x` (faces, edges and vertices) among those whose plane passes within
-/// `within` of it, and the squared distance to it. The plane test is a cheap filter: a far point
-/// needs no closest-point search.
-///
-/// Ties (a point nearest a shared edge or vertex) go to the triangle that faces the point most
-/// directly, so a corner resting on a corner pushes along the top face's normal, not a side's.
-fn nearest_triangle(
-    pos: &[Vec3],
-    triangles: &[[u32; 3]],
-    x: Vec3,
-    within: f32,
-) -> Option<(f32, [u32; 3])> {
-    let mut best: Option<(f32, f32, [u32; 3])> = None;
-    let within2 = within * within;
-    for &tri in triangles {
-        let [a, b, c] = tri.map(|k| pos[k as usize]);
-        let n = (b - a).cross(c - a);
-        let s = n.dot(x - a);
-        if s * s > within2 * n.length_squared() {
-            continue;
-        }
-        let (q, _) = closest_on_triangle(x, a, b, c);
-        let d2 = (x - q).length_squared();
-        if d2 > within2 {
-            continue;
-        }
-        let facing = || n.dot(x - q) / (n.length_squared() * d2).sqrt().max(1e-30);
-        let better = match best {
-            None => true,
-            Some((b2, bf, _)) => {
-                d2 < b2 * (1.0 - 1e-4) || (d2 <= b2 * (1.0 + 1e-4) && facing() > bf)
-            }
-        };
-        if better {
-            best = Some((d2, facing(), tri));
-        }
-    }
-    best.map(|(d2, _, tri)| (d2, tri))
 }
 
 /// Vertices and edges of static mesh `k` against the faces of soft body `i`: a wall's corner or a
@@ -251,12 +347,13 @@ fn mesh_features_vs_surface(
     };
     let (centre, r) = (body.centre, body.radius);
     let gap = d.thickness + reach;
-    let (lo, hi) = padded_bounds(&d.pred, gap);
+    let (lo, hi) = d.tree.bounds();
+    let (lo, hi) = (lo - Vec3::splat(gap), hi + Vec3::splat(gap));
     let mut probe = |x: Vec3| {
         if (x - centre).length_squared() > r * r || x.cmplt(lo).any() || x.cmpgt(hi).any() {
             return;
         }
-        if let Some(tri) = contact_triangle(&d.pred, &d.triangles, x, gap) {
+        if let Some(tri) = contact_triangle(d, x, gap) {
             let side = Side::Triangle(i, tri, [0.0; 3]);
             push(out, bodies, statics, Side::Fixed(k, x), side, f32::MAX);
         }
@@ -283,15 +380,6 @@ fn mesh_features_vs_surface(
             probe(a + (b - a) * (t0 + (t1 - t0) * s as f32 / n as f32));
         }
     }
-}
-
-/// The box around `points`, grown by `pad` on every side: a point outside it touches nothing.
-fn padded_bounds(points: &[Vec3], pad: f32) -> (Vec3, Vec3) {
-    let (lo, hi) = points.iter().fold(
-        (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
-        |(lo, hi), &p| (lo.min(p), hi.max(p)),
-    );
-    (lo - Vec3::splat(pad), hi + Vec3::splat(pad))
 }
 
 /// Whether `x` is behind every face plane of a (convex-ish) closed surface.

@@ -281,8 +281,17 @@ impl TriMesh {
     fn nearest(&self, p: Vec3, reach: f32) -> Option<SurfaceHit> {
         let mut best: Option<(f32, SurfaceHit)> = None;
         let limit = reach.max(self.solid_depth);
+        let pad = Vec3::splat(limit);
+        if p.cmplt(self.min - pad).any() || p.cmpgt(self.max + pad).any() {
+            return None;
+        }
         for (t, &n) in self.triangles.iter().zip(&self.normals) {
             let [a, b, c] = t.map(|i| self.vertices[i as usize]);
+            // Beyond the plane's reach on either side, no point of the triangle is nearer.
+            let s = n.dot(p - a);
+            if s * s > limit * limit || best.is_some_and(|(b2, _)| s * s >= b2) {
+                continue;
+            }
             let (q, _) = closest_on_triangle(p, a, b, c);
             let d = p - q;
             let d2 = d.dot(d);

@@ -1,7 +1,7 @@
 //! [`World::step`] and its stages.
 
 use super::body::{Deformable, Shape};
-use super::contact::{solve_colliding, solve_resting};
+use super::contact::{solve_colliding, solve_resting, Side};
 use super::desc::{StepStats, WorldError};
 use super::{ball, narrow, BodyHandle, Divergence, World};
 use crate::physics::integrate::check_state;
@@ -51,9 +51,13 @@ impl World {
                 self.stats.bodies_awake += 1;
             }
         }
-        for _ in 0..substeps {
+        for k in 0..substeps {
             self.predict(h)?; // 1, 2
-            self.find_contacts(h)?; // 3
+            if k == 0 {
+                self.candidates.clear();
+                self.candidate_particles.clear();
+            }
+            self.find_contacts(h, (substeps - k) as f32 * h)?; // 3
             self.resolve_colliding(); // 4
             self.integrate(h)?; // 5
             self.resolve_resting(h); // 6
@@ -117,8 +121,9 @@ impl World {
         Ok(())
     }
 
-    /// Stage 3: broad phase from the awake bodies, then the narrow phase.
-    fn find_contacts(&mut self, h: f32) -> Result<(), WorldError> {
+    /// Stage 3: broad phase from the awake bodies, then the narrow phase; `left` is the time to
+    /// the end of the step, over which a pair's candidate particles must stay valid.
+    fn find_contacts(&mut self, h: f32, left: f32) -> Result<(), WorldError> {
         self.pairs.clear();
         self.contacts.clear();
         let wake2 = 4.0 * self.config.sleep_speed * self.config.sleep_speed;
@@ -167,7 +172,18 @@ impl World {
         for &i in &self.awake {
             narrow::body_vs_statics(&mut self.contacts, &self.bodies, &self.statics, i, margin);
         }
-        for &pair in &self.pairs {
+        let g = self.config.step.environment.gravity.length();
+        for k in 0..self.pairs.len() {
+            let pair = self.pairs[k];
+            let (ci, cj) = if narrow::uses_candidates(&self.bodies, pair) {
+                let c = self.pair_candidates(pair, left, g);
+                (c.start..c.split, c.split..c.end)
+            } else {
+                (0..0, 0..0)
+            };
+            let motion = self.bodies[pair.0 as usize].travel(h, g)
+                + self.bodies[pair.1 as usize].travel(h, g);
+            let (head, tail) = self.candidate_particles.split_at_mut(cj.start as usize);
             narrow::pair(
                 &mut self.contacts,
                 &self.bodies,
@@ -175,10 +191,66 @@ impl World {
                 pair,
                 margin,
                 &mut self.stats,
+                (
+                    &mut head[ci.start as usize..ci.end as usize],
+                    &mut tail[..(cj.end - cj.start) as usize],
+                    motion,
+                ),
             );
         }
         self.stats.contacts += self.contacts.len() as u64;
+        self.count_contacts_per_particle();
         Ok(())
+    }
+
+    /// The most contacts one particle holds, into the stats (the bound the narrow phase keeps).
+    fn count_contacts_per_particle(&mut self) {
+        let mut most = self.stats.max_contacts_per_particle;
+        for pass in 0..2 {
+            for c in &self.contacts {
+                let Side::Particle(b, p) = c.a else { continue };
+                let Shape::Deformable(d) = &mut self.bodies[b as usize].shape else {
+                    continue;
+                };
+                d.contact_count.resize(d.mesh.particles.len(), 0);
+                let n = &mut d.contact_count[p as usize];
+                if pass == 0 {
+                    *n = n.saturating_add(1);
+                    most = most.max(u32::from(*n));
+                } else {
+                    *n = 0;
+                }
+            }
+        }
+        self.stats.max_contacts_per_particle = most;
+    }
+
+    /// The candidate particles of a deformable pair, found the first time the pair meets in this
+    /// step (they hold until its end: the search reaches as far as both bodies can travel).
+    fn pair_candidates(&mut self, pair: (u32, u32), left: f32, g: f32) -> PairCandidates {
+        match self.candidates.binary_search_by_key(&pair, |c| c.pair) {
+            Ok(k) => self.candidates[k],
+            Err(k) => {
+                let (i, j) = pair;
+                let travel = self.bodies[i as usize].travel(left, g)
+                    + self.bodies[j as usize].travel(left, g);
+                let margin = self.config.contact_margin;
+                let out = &mut self.candidate_particles;
+                let start = out.len() as u32;
+                narrow::candidates(&self.bodies, (i, j), margin, travel, out);
+                let split = out.len() as u32;
+                narrow::candidates(&self.bodies, (j, i), margin, travel, out);
+                let c = PairCandidates {
+                    pair,
+                    start,
+                    split,
+                    end: out.len() as u32,
+                };
+                self.candidates.insert(k, c);
+                self.stats.candidate_particles += u64::from(c.end - c.start);
+                c
+            }
+        }
     }
 
     /// Stage 5 for every awake body.
@@ -256,6 +328,15 @@ impl World {
             }
         }
     }
+}
+
+/// A deformable pair met in this step and where its candidate particles are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct PairCandidates {
+    pub pair: (u32, u32),
+    pub start: u32,
+    pub split: u32,
+    pub end: u32,
 }
 
 /// Gives a deformable's stepper this step's configuration and validates its mesh, once per step.

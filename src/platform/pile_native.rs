@@ -1,0 +1,57 @@
+//! `wobble pile`: the pen of jelly cubes stepped for a while, one line per sample (contacts,
+//! pairs, cost, awake bodies, worst penetration), for profiling and `docs/collisions.md`.
+
+use std::time::Instant;
+
+use crate::lab::pile::{inner_half_for, pen_config, Pen};
+
+/// Steps `cubes` cubes for `seconds` of simulated time at 1/60 s and prints a markdown table row
+/// every `every` seconds (ms per step averaged over the interval, stats of its last step).
+pub fn run(cubes: u32, seconds: f32, every: f32) -> Result<(), String> {
+    let mut pen = Pen::new(cubes, pen_config(inner_half_for(cubes))).map_err(|e| e.to_string())?;
+    let dt = 1.0 / 60.0;
+    let steps = (seconds / dt).round() as u32;
+    let per = ((every / dt).round() as u32).max(1);
+    println!("| t s | candidates | contacts/step | per particle | soft pairs/substep | ms/step | awake | worst in wall m | in wall | below ground m | outside | max contacts/particle |");
+    println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    let (mut worst_wall, mut worst_ground) = (0.0f32, 0.0f32);
+    let mut elapsed = 0.0;
+    for s in 1..=steps {
+        let start = Instant::now();
+        pen.world.step(dt).map_err(|e| e.to_string())?;
+        elapsed += start.elapsed().as_secs_f64();
+        let p = pen.penetration();
+        worst_wall = worst_wall.max(p.wall_depth);
+        worst_ground = worst_ground.max(p.below_ground);
+        if s % per == 0 {
+            let st = *pen.world.stats();
+            let sub = u64::from(st.substeps.max(1));
+            let particles: usize = pen
+                .cubes
+                .iter()
+                .filter_map(|&h| pen.world.mesh(h).ok())
+                .map(|m| m.particles.len())
+                .sum();
+            println!(
+                "| {:.2} | {} | {} | {:.2} | {} | {:.2} | {} | {:.4} | {} | {:.4} | {} | {} |",
+                s as f32 * dt,
+                st.candidate_particles,
+                st.contacts / sub,
+                st.contacts as f64 / sub as f64 / particles.max(1) as f64,
+                st.soft_soft_pairs / sub,
+                elapsed * 1000.0 / f64::from(per),
+                st.bodies_awake,
+                p.wall_depth,
+                p.in_wall,
+                p.below_ground,
+                p.outside,
+                st.max_contacts_per_particle,
+            );
+            elapsed = 0.0;
+        }
+    }
+    println!(
+        "worst over the run: {worst_wall:.4} m inside a wall, {worst_ground:.4} m below ground"
+    );
+    Ok(())
+}
