@@ -22,7 +22,8 @@ const USAGE: &str = "usage:
   wobble peers sphere|heap [--runs R] [--frames F]
       one native case of the Bullet side-by-side bench as JSON (`cargo xtask peers` runs them all)
   wobble pile [--cubes N] [--seconds S] [--every E]
-      the game's jelly cubes dropped into a walled pen: contacts, cost and penetration every E s";
+      the game's jelly cubes dropped into a walled pen: contacts, cost and penetration every E s
+      (defaults 200 cubes, 3 s, 0.25 s; 200 cubes cost about 0.1 s of CPU per simulated step)";
 
 /// Runs the command line; returns the exit code.
 pub fn main() -> i32 {
@@ -220,9 +221,15 @@ fn pile(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
     let cubes = flags.number("cubes")?.unwrap_or(200);
     let seconds = flags.number("seconds")?.unwrap_or(3.0);
     let every = flags.number("every")?.unwrap_or(0.25);
-    let ok = (1..=5000).contains(&cubes) && seconds > 0.0 && seconds <= 600.0 && every > 0.0;
+    let ok = (1..=5000).contains(&cubes)
+        && seconds > 0.0
+        && seconds <= 600.0
+        && every > 0.0
+        && every <= seconds;
     if !ok {
-        return Err("pile: --cubes 1..=5000, --seconds in (0, 600], --every > 0".to_owned());
+        return Err(
+            "pile: --cubes 1..=5000, --seconds in (0, 600], --every in (0, seconds]".to_owned(),
+        );
     }
     super::pile_native::run(cubes, seconds, every)
 }

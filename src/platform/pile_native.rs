@@ -12,7 +12,7 @@ pub fn run(cubes: u32, seconds: f32, every: f32) -> Result<(), String> {
     let dt = 1.0 / 60.0;
     let steps = (seconds / dt).round() as u32;
     let per = ((every / dt).round() as u32).max(1);
-    println!("| t s | candidates | contacts/step | per particle | soft pairs/substep | ms/step | awake | worst in wall m | in wall | below ground m | outside | max contacts/particle |");
+    println!("| t s | candidates/step | contacts/substep | per particle | soft pairs/substep | ms per 1/60 s step | awake | worst in wall m | in wall | below ground m | outside | max contacts/particle |");
     println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     let (mut worst_wall, mut worst_ground) = (0.0f32, 0.0f32);
     let mut elapsed = 0.0;

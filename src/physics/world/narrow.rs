@@ -179,14 +179,7 @@ pub(crate) fn candidates(
         if x.cmplt(plo).any() || x.cmpgt(phi).any() {
             continue;
         }
-        let near = dj.tree.nearest(&dj.pred, x, gap).is_some();
-        let inside = || {
-            dj.kind == DeformableKind::Soft
-                && x.cmpge(lo).all()
-                && x.cmple(hi).all()
-                && inside_closed(&dj.pred, &dj.triangles, x)
-        };
-        if near || inside() {
+        if dj.tree.nearest(&dj.pred, x, gap).is_some() || inside_soft(dj, x) {
             out.push(Candidate {
                 particle: p as u32,
                 triangle: NO_TRIANGLE,
@@ -283,13 +276,7 @@ fn touch(d: &Deformable, x: Vec3, gap: f32, slack: f32) -> Touch {
             return Touch::Contact(tri);
         }
     }
-    let inside = || {
-        d.kind == DeformableKind::Soft
-            && x.cmpge(lo).all()
-            && x.cmple(hi).all()
-            && inside_closed(&d.pred, &d.triangles, x)
-    };
-    if inside() {
+    if inside_soft(d, x) {
         return match found {
             Some((_, tri)) => Touch::Contact(tri),
             None => d
@@ -312,22 +299,13 @@ fn still_on_face(d: &Deformable, tri: [u32; 3], x: Vec3, gap: f32) -> bool {
     w.iter().all(|&w| w > 1e-3) && (x - q).length_squared() <= gap * gap
 }
 
-/// The triangle of soft body `d` that `x` touches: the nearest one within `gap`, or, when `x` is
-/// inside the closed surface (the skin was crossed), the nearest one at any distance.
-fn contact_triangle(d: &Deformable, x: Vec3, gap: f32) -> Option<[u32; 3]> {
+/// Whether `x` is inside soft body `d`'s closed surface (a cloth has no inside).
+fn inside_soft(d: &Deformable, x: Vec3) -> bool {
     let (lo, hi) = d.tree.bounds();
-    match d.tree.nearest(&d.pred, x, gap) {
-        Some((_, tri)) => Some(tri),
-        None if x.cmpge(lo).all()
-            && x.cmple(hi).all()
-            && inside_closed(&d.pred, &d.triangles, x) =>
-        {
-            d.tree
-                .nearest(&d.pred, x, f32::INFINITY)
-                .map(|(_, tri)| tri)
-        }
-        None => None,
-    }
+    d.kind == DeformableKind::Soft
+        && x.cmpge(lo).all()
+        && x.cmple(hi).all()
+        && inside_closed(&d.pred, &d.triangles, x)
 }
 
 /// Vertices and edges of static mesh `k` against the faces of soft body `i`: a wall's corner or a
@@ -353,7 +331,7 @@ fn mesh_features_vs_surface(
         if (x - centre).length_squared() > r * r || x.cmplt(lo).any() || x.cmpgt(hi).any() {
             return;
         }
-        if let Some(tri) = contact_triangle(d, x, gap) {
+        if let Touch::Contact(tri) = touch(d, x, gap, 0.0) {
             let side = Side::Triangle(i, tri, [0.0; 3]);
             push(out, bodies, statics, Side::Fixed(k, x), side, f32::MAX);
         }
