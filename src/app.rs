@@ -138,6 +138,11 @@ impl App {
         self.steps as f64 * f64::from(self.fixed_dt)
     }
 
+    /// Drops the scene's next batch of jelly cubes (see [`Game::drop_jellies`]).
+    pub fn drop_jellies(&mut self) -> Result<u32, String> {
+        self.game.drop_jellies()
+    }
+
     /// The simulation state.
     pub fn game(&self) -> &Game {
         &self.game

@@ -121,6 +121,13 @@ fn soft_bodies_and_cloth_deform_and_cast_shadows() {
 }
 
 #[test]
+fn pile_scene_heaps_jelly_cubes_in_its_pen() {
+    // 1.5 s in: the 50 starting cubes have landed in the pen, squashed and tilted, each casting
+    // its own shadow volume on the heap and the ground.
+    check("pile-90", "pile", 90, (320, 180), STRICT);
+}
+
+#[test]
 fn normal_modes_face_sphere_approximation_and_smooth() {
     // Left to right: a cube with face normals (computed in the vertex shader), the same cube
     // with the sphere approximation, a ball with face normals, a ball with smooth CPU normals.

@@ -52,6 +52,9 @@ export async function mount(canvas, { scene = 'basic', steps, shadows = 'volumes
     sceneHash: (name, steps) => sceneHash(name, steps),
     /** Shadows: 'volumes' (stencil shadow volumes) or 'maps' (shadow maps). */
     setShadowMode: (mode) => app.setShadowMode(mode),
+    /** Drops the scene's next batch of jelly cubes (scenes with a dropper, e.g. `pile`);
+     *  returns how many were added. */
+    dropJellies: () => app.dropJellies(),
     /** Stops the animation loop. */
     stop: () => { running = false; },
   });
@@ -84,6 +87,8 @@ function attachControls(canvas, app) {
     if (e.key === 'm' || e.key === 'M') {
       app.setShadowMode(app.stats().shadows === 'maps' ? 'volumes' : 'maps');
     }
+    // J drops more jellies where the scene has a dropper (the pile scene).
+    if ((e.key === 'j' || e.key === 'J') && app.stats().dropper) app.dropJellies();
   });
   canvas.addEventListener('wheel', (e) => {
     e.preventDefault();

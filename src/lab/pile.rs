@@ -3,22 +3,16 @@
 //! game's default step. What it measures: contacts and cost per step while the heap forms, how deep
 //! any particle ends up inside a wall or the ground, and how long the heap takes to sleep.
 
-use glam::{Quat, Vec3};
+use glam::{Vec2, Vec3};
 
-use crate::game::{add_jelly, box_collider};
+use crate::game::box_collider;
 use crate::physics::world::{BodyHandle, Material, PlaneDesc, World, WorldConfig, WorldError};
-use crate::scene::{BoxDesc, JellyDesc, JellyShape, NormalMode};
+use crate::scene::BoxDesc;
 
-/// Edge of the game's jelly cube in the pile, metres.
-pub const CUBE_SIZE: f32 = 0.5;
-/// Spring stiffness of the pile's jellies (the game's recipe), N/m.
-pub const CUBE_STIFFNESS: f32 = 1500.0;
 /// Thickness of the pen's walls, metres.
 pub const WALL_THICKNESS: f32 = 0.2;
 /// Height of the pen's walls, metres.
 pub const WALL_HEIGHT: f32 = 4.5;
-/// Distance between drop positions in a layer, metres.
-const PITCH: f32 = 0.75;
 
 /// A pen whose inside is `2 * inner_half` metres square: 5 m for 200 cubes, growing with the
 /// square root of the count so the heap keeps its height.
@@ -44,60 +38,6 @@ pub fn pen_walls(inner_half: f32) -> Vec<BoxDesc> {
         along([0.0, h, d], [inner_half, h, t]),
         along([0.0, h, -d], [inner_half, h, t]),
     ]
-}
-
-/// `count` jellies for drop number `first..first + count`: layers of a square grid `PITCH` apart
-/// that fits the pen, the first layer `base` metres up, each cube shifted and turned a little by
-/// a fixed pseudo-random sequence so the heap does not stack in columns.
-pub fn jelly_drops(count: u32, first: u32, inner_half: f32, base: f32) -> Vec<JellyDesc> {
-    let side = (((2.0 * inner_half - CUBE_SIZE) / PITCH) as u32).max(1);
-    let per_layer = side * side;
-    let start = -0.5 * PITCH * (side - 1) as f32;
-    (first..first + count)
-        .map(|k| {
-            let mut r = Jitter(k.wrapping_mul(2_654_435_761).wrapping_add(12_345));
-            let (layer, cell) = (k / per_layer, k % per_layer);
-            let x = start + PITCH * (cell % side) as f32 + 0.08 * r.next();
-            let z = start + PITCH * (cell / side) as f32 + 0.08 * r.next();
-            let y = base + 0.72 * layer as f32;
-            let hue = (k % 7) as f32 / 7.0;
-            JellyDesc {
-                shape: JellyShape::Cube,
-                centre: [x, y, z],
-                size: CUBE_SIZE,
-                color: [
-                    0.35 + 0.5 * hue,
-                    0.8 - 0.4 * hue,
-                    0.45 + 0.3 * r.next().abs(),
-                ],
-                normals: NormalMode::Face,
-                crease_degrees: 60.0,
-                stiffness: CUBE_STIFFNESS,
-                velocity: [0.0; 3],
-            }
-        })
-        .collect()
-}
-
-/// How far a jelly of a drop list is turned (radians about a tilted axis), from its index.
-pub fn drop_turn(k: u32) -> Quat {
-    let mut r = Jitter(k.wrapping_mul(40_503).wrapping_add(977));
-    let axis = Vec3::new(r.next(), 1.0, r.next()).normalize_or(Vec3::Y);
-    Quat::from_axis_angle(axis, 0.45 * r.next())
-}
-
-/// A small deterministic sequence in [-1, 1] (xorshift), the same natively and in wasm.
-struct Jitter(u32);
-
-impl Jitter {
-    fn next(&mut self) -> f32 {
-        let mut x = self.0.max(1);
-        x ^= x << 13;
-        x ^= x >> 17;
-        x ^= x << 5;
-        self.0 = x;
-        (x >> 8) as f32 / (1u32 << 23) as f32 - 1.0
-    }
 }
 
 /// The pen with its cubes.
@@ -147,16 +87,15 @@ impl Pen {
     pub fn drop_cubes(&mut self, count: u32, base: f32) -> Result<(), WorldError> {
         let first = self.cubes.len() as u32;
         let inner_half = self.walls[2].half_extents[0];
-        for (k, desc) in (first..).zip(jelly_drops(count, first, inner_half, base)) {
-            let body = add_jelly(&mut self.world, &desc)?;
-            let centre = glam::Vec3::from_array(desc.centre);
-            let turn = drop_turn(k);
-            let mesh = self.world.mesh_mut(body.handle)?;
-            for p in &mut mesh.particles.pos {
-                *p = centre + turn * (*p - centre);
-            }
-            self.cubes.push(body.handle);
-        }
+        let mut added = Vec::with_capacity(count as usize);
+        crate::game::dropper::drop_jellies(
+            &mut self.world,
+            &mut added,
+            (count, first),
+            (Vec2::ZERO, inner_half),
+            base,
+        )?;
+        self.cubes.extend(added.iter().map(|d| d.handle));
         Ok(())
     }
 

@@ -25,6 +25,8 @@ pub struct Wobble {
     last_ms: Option<f64>,
     rendered_frames: u64,
     scene_name: String,
+    /// Physics (and game update) milliseconds per fixed step, smoothed over recent frames.
+    physics_ms: f64,
 }
 
 /// The physics determinism hash of `steps` steps, as hex: equal to `wobble hash --steps N`
@@ -106,6 +108,7 @@ pub async fn start_wobble(
         last_ms: None,
         rendered_frames: 0,
         scene_name,
+        physics_ms: 0.0,
     })
 }
 
@@ -147,7 +150,16 @@ impl Wobble {
     pub fn frame(&mut self, now_ms: f64) {
         let dt = self.last_ms.map_or(0.0, |last| (now_ms - last) / 1000.0);
         self.last_ms = Some(now_ms);
-        self.app.frame(dt, &self.input);
+        let performance = web_sys::window().and_then(|w| w.performance());
+        let start = performance.as_ref().map(|p| p.now());
+        let steps = self.app.frame(dt, &self.input);
+        if let (Some(p), Some(start), true) = (&performance, start, steps > 0) {
+            let per_step = (p.now() - start) / f64::from(steps);
+            self.physics_ms = match self.physics_ms {
+                0.0 => per_step,
+                avg => 0.9 * avg + 0.1 * per_step,
+            };
+        }
         self.input = InputState::default();
         let (width, height) = (self.config.width, self.config.height);
         if width == 0 || height == 0 {
@@ -179,6 +191,13 @@ impl Wobble {
         self.rendered_frames += 1;
     }
 
+    /// Drops the scene's next batch of jelly cubes (the pile scene's button, key J); returns how
+    /// many were added (0 once the scene's limit is reached). Fails when the scene has no dropper.
+    #[wasm_bindgen(js_name = dropJellies)]
+    pub fn drop_jellies(&mut self) -> Result<u32, JsError> {
+        self.app.drop_jellies().map_err(|e| JsError::new(&e))
+    }
+
     /// Read-only numbers for tests and the HUD.
     pub fn stats(&self) -> Result<JsValue, JsError> {
         let stats = js_sys::Object::new();
@@ -194,6 +213,18 @@ impl Wobble {
         set("height", self.config.height.into()).map_err(js_err)?;
         let shadows = self.renderer.shadow_mode().name();
         set("shadows", shadows.into()).map_err(js_err)?;
+        let game = self.app.game();
+        let world = game.world.stats();
+        let substeps = f64::from(world.substeps.max(1));
+        set("bodies", (game.world.body_count() as f64).into()).map_err(js_err)?;
+        set("awake", world.bodies_awake.into()).map_err(js_err)?;
+        set("asleep", world.bodies_asleep.into()).map_err(js_err)?;
+        set("contacts", (world.contacts as f64 / substeps).into()).map_err(js_err)?;
+        set("physicsMs", self.physics_ms.into()).map_err(js_err)?;
+        let drop_count = game.scene.dropper.as_ref().map_or(0, |d| d.count);
+        set("dropper", (drop_count > 0).into()).map_err(js_err)?;
+        set("dropCount", drop_count.into()).map_err(js_err)?;
+        set("dropped", game.dropped().into()).map_err(js_err)?;
         Ok(stats.into())
     }
 }

@@ -19,6 +19,7 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
     ("normals", include_str!("../../assets/scenes/normals.json")),
     ("level", include_str!("../../assets/scenes/level.json")),
     ("creases", include_str!("../../assets/scenes/creases.json")),
+    ("pile", include_str!("../../assets/scenes/pile.json")),
 ];
 
 pub(super) fn builtin_scene_text(name: &str) -> Option<&'static str> {

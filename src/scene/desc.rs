@@ -34,6 +34,27 @@ pub struct SceneDesc {
     /// Cloth sheets.
     #[serde(default)]
     pub cloths: Vec<ClothSheetDesc>,
+    /// Where the page's "drop jellies" button (key J) drops more jelly cubes, if anywhere.
+    #[serde(default)]
+    pub dropper: Option<DropperDesc>,
+}
+
+/// A square area over which more of the game's 0.5 m jelly cubes are dropped in layers, on
+/// demand: the first layer 0.6 m above the highest particle of any jelly already there.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DropperDesc {
+    /// Centre of the area (x, z), metres.
+    pub centre: [f32; 2],
+    /// Half width of the area, metres (at least 0.5).
+    pub half_width: f32,
+    /// Cubes per drop (1..=200).
+    pub count: u32,
+    /// Most dropped cubes the scene accepts in all (1..=2000); a drop past it adds none.
+    pub max_cubes: u32,
+    /// Cubes dropped when the scene starts (0..=max_cubes).
+    #[serde(default)]
+    pub initial: u32,
 }
 
 /// The shape a jelly is built from.

@@ -184,6 +184,22 @@ impl Validator<'_> {
             }
             self.colour(&format!("cloths[{i}].color"), &c.color)?;
         }
+        if let Some(d) = &s.dropper {
+            self.finite("dropper.centre", &d.centre)?;
+            self.finite("dropper.half_width", &[d.half_width])?;
+            if !(0.5..=100.0).contains(&d.half_width) {
+                return Err(self.fail("dropper.half_width".into(), "must be within 0.5..=100"));
+            }
+            if !(1..=200).contains(&d.count) {
+                return Err(self.fail("dropper.count".into(), "must be within 1..=200"));
+            }
+            if !(1..=2000).contains(&d.max_cubes) {
+                return Err(self.fail("dropper.max_cubes".into(), "must be within 1..=2000"));
+            }
+            if d.initial > d.max_cubes {
+                return Err(self.fail("dropper.initial".into(), "must be at most max_cubes"));
+            }
+        }
         Ok(())
     }
 }
@@ -243,6 +259,22 @@ mod tests {
             err.to_string().contains("jellies[0].crease_degrees"),
             "{err}"
         );
+    }
+
+    #[test]
+    fn bad_dropper_values_name_their_field() {
+        let base = builtin_scene_text("pile").expect("pile exists");
+        for (field, value, name) in [
+            ("count", serde_json::json!(0), "dropper.count"),
+            ("half_width", serde_json::json!(0.1), "dropper.half_width"),
+            ("max_cubes", serde_json::json!(5000), "dropper.max_cubes"),
+            ("initial", serde_json::json!(501), "dropper.initial"),
+        ] {
+            let mut json: serde_json::Value = serde_json::from_str(base).expect("valid json");
+            json["dropper"][field] = value;
+            let err = parse_scene("drop.json", &json.to_string()).unwrap_err();
+            assert!(err.to_string().contains(&format!("`{name}`")), "{err}");
+        }
     }
 
     #[test]

@@ -129,3 +129,30 @@ test('physics in wasm is bit-identical to native', async () => {
     await browser.close();
   }
 });
+
+test('the pile scene drops more jellies from its button and from J, and counts them', async () => {
+  const browser = await openBrowser({ width: 480, height: 270 });
+  try {
+    await browser.page.goto(`${BASE_URL}?scene=pile`);
+    const first = await waitForStats(browser.page, (s) => s.frame >= 3);
+    assert.equal(first.error, undefined, `page error: ${first.error}`);
+    assert.equal(first.dropper, true);
+    assert.equal(first.bodies, 50);
+    const button = browser.page.locator('#wobble-drop');
+    assert.equal(await button.textContent(), 'Drop 50 jellies');
+    await button.click();
+    await waitForStats(browser.page, (s) => s.bodies === 100);
+    await browser.page.keyboard.press('j');
+    const after = await waitForStats(browser.page, (s) => s.bodies === 150 && s.physicsMs > 0);
+    assert.equal(after.dropped, 150);
+    // The counters line shows the world's numbers (refreshed 4 times a second).
+    await browser.page.waitForFunction(() =>
+      /150 bodies .* contacts per substep .* ms per step/.test(
+        document.getElementById('wobble-counters').textContent));
+    console.log(`pile in the page: ${after.contacts.toFixed(0)} contacts per substep, ` +
+      `${after.physicsMs.toFixed(1)} ms physics per step with ${after.bodies} bodies`);
+    assert.deepEqual(browser.consoleErrors, []);
+  } finally {
+    await browser.close();
+  }
+});

@@ -83,8 +83,12 @@ pub(crate) struct Body {
     pub centre: Vec3,
     pub radius: f32,
     pub asleep: bool,
-    /// Seconds the body has been calm.
+    /// Seconds the body has stayed near `anchor` (0: no calm window open).
     pub calm: f32,
+    /// Positions when the calm window opened: a body whose every particle stays within
+    /// `sleep_speed * sleep_time` of them for `sleep_time` sleeps, so vibration in place (a heap's
+    /// millimetre jitter) does not keep it awake while a slow slide does.
+    pub anchor: Vec<Vec3>,
 }
 
 impl Body {
@@ -138,20 +142,45 @@ impl Body {
         }
     }
 
-    /// Mean squared speed of the moving mass, for sleeping.
-    pub fn mean_speed2(&self) -> f32 {
+    /// Velocity of the body as a whole (its particles' mean velocity), for waking sleepers:
+    /// vibration in place averages out, a push, a slide or a throw does not.
+    pub fn bulk_velocity(&self) -> Vec3 {
         match &self.shape {
             Shape::Deformable(d) => {
-                let p = &d.mesh.particles;
-                let mut sum = 0.0;
-                for v in &p.vel {
-                    sum += v.dot(*v);
-                }
-                sum / p.vel.len().max(1) as f32
+                let v = &d.mesh.particles.vel;
+                v.iter().copied().sum::<Vec3>() / v.len().max(1) as f32
             }
-            Shape::Ball(b) => b.vel.dot(b.vel),
-            Shape::Capsule(c) => c.vel.dot(c.vel),
+            Shape::Ball(b) => b.vel,
+            Shape::Capsule(c) => c.vel,
         }
+    }
+
+    /// Current positions (one for a ball or capsule).
+    fn positions(&self) -> &[Vec3] {
+        match &self.shape {
+            Shape::Deformable(d) => &d.mesh.particles.pos,
+            Shape::Ball(b) => std::slice::from_ref(&b.pos),
+            Shape::Capsule(c) => std::slice::from_ref(&c.pos),
+        }
+    }
+
+    /// Opens a calm window at the current positions.
+    pub fn open_calm_window(&mut self, calm: f32) {
+        let mut anchor = std::mem::take(&mut self.anchor);
+        anchor.clear();
+        anchor.extend_from_slice(self.positions());
+        self.anchor = anchor;
+        self.calm = calm;
+    }
+
+    /// Whether every particle is still within `radius` of where the calm window opened.
+    pub fn within_anchor(&self, radius: f32) -> bool {
+        let x = self.positions();
+        let r2 = radius * radius;
+        x.len() == self.anchor.len()
+            && x.iter()
+                .zip(&self.anchor)
+                .all(|(p, a)| (*p - *a).length_squared() <= r2)
     }
 
     /// Number of particles (a ball or capsule counts as one).

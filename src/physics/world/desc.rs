@@ -212,7 +212,10 @@ pub struct WorldConfig {
     /// Extra distance at which contacts are collected, so that motion the prediction misses is
     /// still resolved (metres).
     pub contact_margin: f32,
-    /// A body whose mean particle speed stays below this (m/s) for `sleep_time` falls asleep.
+    /// A body none of whose particles strays more than `sleep_speed * sleep_time` from where it
+    /// was over `sleep_time` falls asleep (its mean speed over the window is below this, m/s,
+    /// however it vibrates in place); an awake body whose mean velocity exceeds five times this wakes
+    /// the sleepers it reaches.
     pub sleep_speed: f32,
     /// Seconds of calm before sleeping; `None` disables sleeping.
     pub sleep_time: Option<f32>,

@@ -165,6 +165,7 @@ impl World {
             radius: 0.0,
             asleep: false,
             calm: 0.0,
+            anchor: Vec::new(),
         };
         body.predict(Vec3::ZERO, 0.0, self.config.contact_margin);
         self.tree

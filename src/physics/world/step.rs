@@ -126,7 +126,7 @@ impl World {
     fn find_contacts(&mut self, h: f32, left: f32) -> Result<(), WorldError> {
         self.pairs.clear();
         self.contacts.clear();
-        let wake2 = 4.0 * self.config.sleep_speed * self.config.sleep_speed;
+        let wake = WAKE_FACTOR * self.config.sleep_speed;
         let mut k = 0;
         // Index loop: waking a sleeper appends it to `awake`, and it then queries too.
         while k < self.awake.len() {
@@ -150,7 +150,9 @@ impl World {
                 }
                 if other.asleep {
                     // Only something moving wakes a sleeper; a calm neighbour leans on it.
-                    if self.bodies[i as usize].mean_speed2() <= wake2 {
+                    let towards = (other.centre - centre).normalize_or_zero();
+                    let approach = self.bodies[i as usize].bulk_velocity().dot(towards);
+                    if approach <= wake {
                         self.pairs.push((i.min(j), i.max(j)));
                         continue;
                     }
@@ -312,23 +314,32 @@ impl World {
         let Some(sleep_time) = self.config.sleep_time else {
             return;
         };
-        let calm2 = self.config.sleep_speed * self.config.sleep_speed;
+        // Moving less than `sleep_speed` on average over the window, measured by where the
+        // particles are rather than how fast they vibrate.
+        let radius = self.config.sleep_speed * sleep_time;
         for b in &mut self.bodies {
             if b.asleep || matches!(b.shape, Shape::Capsule(_)) {
                 continue;
             }
-            if b.mean_speed2() < calm2 {
+            if b.calm > 0.0 && b.within_anchor(radius) {
                 b.calm += dt;
                 if b.calm >= sleep_time {
                     b.asleep = true;
                     b.freeze();
                 }
             } else {
-                b.calm = 0.0;
+                // Counted from the end of this step; f32::MIN_POSITIVE marks the window open.
+                b.open_calm_window(f32::MIN_POSITIVE);
             }
         }
     }
 }
+
+/// An awake body wakes a sleeper it reaches when its mean velocity exceeds this many times
+/// `sleep_speed`: a heap's settling creep (a few cm/s) leans on sleepers, a push, a fall or a
+/// throw wakes them. Measured on the 200-cube pen: at 2x, sleepers woke one another in
+/// cascades and 82 of 200 were awake at 10 s; at 5x the heap sleeps by 20 s.
+const WAKE_FACTOR: f32 = 5.0;
 
 /// A deformable pair met in this step and where its candidate particles are.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
