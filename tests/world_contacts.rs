@@ -229,6 +229,32 @@ fn plane_and_config_reject_nonsense() {
         ..WorldConfig::default()
     };
     assert!(World::new(config).is_err());
+    // A zero sleep window or speed would never sleep, silently: refused, naming the field.
+    for (config, field) in [
+        (
+            WorldConfig {
+                sleep_time: Some(0.0),
+                ..WorldConfig::default()
+            },
+            "sleep_time",
+        ),
+        (
+            WorldConfig {
+                sleep_speed: 0.0,
+                ..WorldConfig::default()
+            },
+            "sleep_speed",
+        ),
+    ] {
+        let err = World::new(config).expect_err("refused").to_string();
+        assert!(err.contains(field), "{err}");
+    }
+    let off = WorldConfig {
+        sleep_speed: 0.0,
+        sleep_time: None,
+        ..WorldConfig::default()
+    };
+    assert!(World::new(off).is_ok(), "sleeping off needs no speed");
 }
 
 /// A soft cube resting on a 20 degree ramp (a static triangle mesh slab): how far it moves in 3 s.

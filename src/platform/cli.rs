@@ -221,15 +221,16 @@ fn pile(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
     let cubes = flags.number("cubes")?.unwrap_or(200);
     let seconds = flags.number("seconds")?.unwrap_or(3.0);
     let every = flags.number("every")?.unwrap_or(0.25);
-    let ok = (1..=5000).contains(&cubes)
-        && seconds > 0.0
-        && seconds <= 600.0
-        && every > 0.0
-        && every <= seconds;
-    if !ok {
-        return Err(
-            "pile: --cubes 1..=5000, --seconds in (0, 600], --every in (0, seconds]".to_owned(),
-        );
+    if !(1..=5000).contains(&cubes) {
+        return Err(format!("pile: --cubes {cubes} must be within 1..=5000"));
+    }
+    if !(seconds > 0.0 && seconds <= 600.0) {
+        return Err(format!("pile: --seconds {seconds} must be in (0, 600]"));
+    }
+    if !(every > 0.0 && every <= seconds) {
+        return Err(format!(
+            "pile: --every {every} must be in (0, seconds] (seconds is {seconds})"
+        ));
     }
     super::pile_native::run(cubes, seconds, every)
 }

@@ -1,24 +1,36 @@
 //! `wobble pile`: the pen of jelly cubes stepped for a while, one line per sample (contacts,
 //! pairs, cost, awake bodies, worst penetration), for profiling and `docs/collisions.md`.
 
+use std::io::{self, Write};
 use std::time::Instant;
 
 use crate::lab::pile::{inner_half_for, pen_config, Pen};
 
 /// Steps `cubes` cubes for `seconds` of simulated time at 1/60 s and prints a markdown table row
 /// every `every` seconds (ms per step averaged over the interval, stats of its last step).
+/// A closed pipe (`| head`) ends the run quietly.
 pub fn run(cubes: u32, seconds: f32, every: f32) -> Result<(), String> {
-    let mut pen = Pen::new(cubes, pen_config(inner_half_for(cubes))).map_err(|e| e.to_string())?;
+    match table(cubes, seconds, every, &mut io::stdout().lock()) {
+        Err(e) if e.kind() == io::ErrorKind::BrokenPipe => Ok(()),
+        other => other.map_err(|e| e.to_string()),
+    }
+}
+
+fn table(cubes: u32, seconds: f32, every: f32, out: &mut impl Write) -> io::Result<()> {
+    let mut pen = Pen::new(cubes, pen_config(inner_half_for(cubes))).map_err(io::Error::other)?;
     let dt = 1.0 / 60.0;
     let steps = (seconds / dt).round() as u32;
     let per = ((every / dt).round() as u32).max(1);
-    println!("| t s | candidates/step | contacts/substep | per particle | soft pairs/substep | ms per 1/60 s step | awake | worst in wall m | in wall | below ground m | outside | max contacts/particle |");
-    println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    writeln!(out, "| t s | candidates/step | contacts/substep | per particle | soft pairs/substep | ms per 1/60 s step | awake | worst in wall m | in wall | below ground m | outside | max contacts/particle |")?;
+    writeln!(
+        out,
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+    )?;
     let (mut worst_wall, mut worst_ground) = (0.0f32, 0.0f32);
     let mut elapsed = 0.0;
     for s in 1..=steps {
         let start = Instant::now();
-        pen.world.step(dt).map_err(|e| e.to_string())?;
+        pen.world.step(dt).map_err(io::Error::other)?;
         elapsed += start.elapsed().as_secs_f64();
         let p = pen.penetration();
         worst_wall = worst_wall.max(p.wall_depth);
@@ -32,7 +44,8 @@ pub fn run(cubes: u32, seconds: f32, every: f32) -> Result<(), String> {
                 .filter_map(|&h| pen.world.mesh(h).ok())
                 .map(|m| m.particles.len())
                 .sum();
-            println!(
+            writeln!(
+                out,
                 "| {:.2} | {} | {} | {:.2} | {} | {:.2} | {} | {:.4} | {} | {:.4} | {} | {} |",
                 s as f32 * dt,
                 st.candidate_particles,
@@ -46,12 +59,13 @@ pub fn run(cubes: u32, seconds: f32, every: f32) -> Result<(), String> {
                 p.below_ground,
                 p.outside,
                 st.max_contacts_per_particle,
-            );
+            )?;
             elapsed = 0.0;
         }
     }
-    println!(
+    writeln!(
+        out,
         "worst over the run: {worst_wall:.4} m inside a wall, {worst_ground:.4} m below ground"
-    );
+    )?;
     Ok(())
 }

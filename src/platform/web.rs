@@ -155,9 +155,11 @@ impl Wobble {
         let steps = self.app.frame(dt, &self.input);
         if let (Some(p), Some(start), true) = (&performance, start, steps > 0) {
             let per_step = (p.now() - start) / f64::from(steps);
-            self.physics_ms = match self.physics_ms {
-                0.0 => per_step,
-                avg => 0.9 * avg + 0.1 * per_step,
+            // The first measured frame starts the average.
+            self.physics_ms = if self.physics_ms > 0.0 {
+                0.9 * self.physics_ms + 0.1 * per_step
+            } else {
+                per_step
             };
         }
         self.input = InputState::default();

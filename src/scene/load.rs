@@ -190,6 +190,14 @@ impl Validator<'_> {
             if !(0.5..=100.0).contains(&d.half_width) {
                 return Err(self.fail("dropper.half_width".into(), "must be within 0.5..=100"));
             }
+            let reach = d.centre.map(f32::abs).map(|c| c + d.half_width);
+            if reach.iter().any(|&r| r > s.ground.half_size) {
+                return Err(self.fail(
+                    "dropper.centre".into(),
+                    "must keep the drop area (centre ± half_width) on the ground \
+                     (within ground.half_size of the origin)",
+                ));
+            }
             if !(1..=200).contains(&d.count) {
                 return Err(self.fail("dropper.count".into(), "must be within 1..=200"));
             }
@@ -269,6 +277,7 @@ mod tests {
             ("half_width", serde_json::json!(0.1), "dropper.half_width"),
             ("max_cubes", serde_json::json!(5000), "dropper.max_cubes"),
             ("initial", serde_json::json!(501), "dropper.initial"),
+            ("centre", serde_json::json!([29.0, 0.0]), "dropper.centre"),
         ] {
             let mut json: serde_json::Value = serde_json::from_str(base).expect("valid json");
             json["dropper"][field] = value;

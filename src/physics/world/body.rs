@@ -155,27 +155,17 @@ impl Body {
         }
     }
 
-    /// Current positions (one for a ball or capsule).
-    fn positions(&self) -> &[Vec3] {
-        match &self.shape {
-            Shape::Deformable(d) => &d.mesh.particles.pos,
-            Shape::Ball(b) => std::slice::from_ref(&b.pos),
-            Shape::Capsule(c) => std::slice::from_ref(&c.pos),
-        }
-    }
-
-    /// Opens a calm window at the current positions.
-    pub fn open_calm_window(&mut self, calm: f32) {
-        let mut anchor = std::mem::take(&mut self.anchor);
-        anchor.clear();
-        anchor.extend_from_slice(self.positions());
-        self.anchor = anchor;
-        self.calm = calm;
+    /// Opens a calm window at the current positions (`calm` becomes the smallest positive
+    /// value: open, no time counted yet).
+    pub fn open_calm_window(&mut self) {
+        self.anchor.clear();
+        self.anchor.extend_from_slice(positions(&self.shape));
+        self.calm = f32::MIN_POSITIVE;
     }
 
     /// Whether every particle is still within `radius` of where the calm window opened.
     pub fn within_anchor(&self, radius: f32) -> bool {
-        let x = self.positions();
+        let x = positions(&self.shape);
         let r2 = radius * radius;
         x.len() == self.anchor.len()
             && x.iter()
@@ -198,5 +188,14 @@ impl Body {
             Shape::Ball(b) => b.vel = Vec3::ZERO,
             Shape::Capsule(_) => {}
         }
+    }
+}
+
+/// Current positions of a shape (one for a ball or capsule).
+fn positions(shape: &Shape) -> &[Vec3] {
+    match shape {
+        Shape::Deformable(d) => &d.mesh.particles.pos,
+        Shape::Ball(b) => std::slice::from_ref(&b.pos),
+        Shape::Capsule(c) => std::slice::from_ref(&c.pos),
     }
 }

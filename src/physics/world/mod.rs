@@ -432,6 +432,18 @@ fn validate(config: &WorldConfig) -> Result<(), WorldError> {
             return Err(WorldError::invalid(name, v, "finite and >= 0"));
         }
     }
+    // Zero would mean "never calm": a sleep that silently never happens. None says it plainly.
+    if let Some(t) = config.sleep_time {
+        for (name, v) in [("sleep_time", t), ("sleep_speed", config.sleep_speed)] {
+            if v <= 0.0 {
+                return Err(WorldError::invalid(
+                    name,
+                    v,
+                    "> 0 while sleeping is on (sleep_time None turns it off)",
+                ));
+            }
+        }
+    }
     Ok(())
 }
 

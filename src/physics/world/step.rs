@@ -138,6 +138,8 @@ impl World {
             );
             self.found.clear();
             self.tree.query_sphere(centre, radius, &mut self.found);
+            // Found once per body, and only when a sleeper is near.
+            let mut bulk: Option<Vec3> = None;
             for f in 0..self.found.len() {
                 let j = self.found[f];
                 let other = &self.bodies[j as usize];
@@ -151,7 +153,8 @@ impl World {
                 if other.asleep {
                     // Only something moving wakes a sleeper; a calm neighbour leans on it.
                     let towards = (other.centre - centre).normalize_or_zero();
-                    let approach = self.bodies[i as usize].bulk_velocity().dot(towards);
+                    let v = *bulk.get_or_insert_with(|| self.bodies[i as usize].bulk_velocity());
+                    let approach = v.dot(towards);
                     if approach <= wake {
                         self.pairs.push((i.min(j), i.max(j)));
                         continue;
@@ -328,8 +331,8 @@ impl World {
                     b.freeze();
                 }
             } else {
-                // Counted from the end of this step; f32::MIN_POSITIVE marks the window open.
-                b.open_calm_window(f32::MIN_POSITIVE);
+                // Counted from the end of this step.
+                b.open_calm_window();
             }
         }
     }
