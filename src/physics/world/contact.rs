@@ -1,8 +1,8 @@
 //! Contacts: what touches what, their geometry at predicted or current positions, and the two
 //! solvers (colliding impulses with restitution, resting impulses with positional correction).
 //!
-//! A contact's side `a` is a point with a radius (a particle with its body's thickness, a ball, or a
-//! static mesh's vertex or edge point with radius 0); side `b` is anything. The normal points from `b` to `a`; `depth > 0` means they overlap.
+//! A contact's side `a` is a point with a radius (a particle with its body's thickness or a ball);
+//! side `b` is anything. The normal points from `b` to `a`; `depth > 0` means they overlap.
 
 use glam::Vec3;
 
@@ -21,8 +21,6 @@ pub(crate) enum Side {
     Capsule(u32),
     /// Body, triangle's particles, barycentric weights of the touched point.
     Triangle(u32, [u32; 3], [f32; 3]),
-    /// A vertex or edge point of static collider `k` (pokes into soft bodies' faces).
-    Fixed(u32, Vec3),
 }
 
 /// A contact between two sides.
@@ -57,7 +55,6 @@ fn point_of(bodies: &[Body], side: Side, predicted: bool) -> Option<(Vec3, f32)>
             Shape::Ball(s) => Some((if predicted { s.pred } else { s.pos }, s.radius)),
             _ => None,
         },
-        Side::Fixed(_, p) => Some((p, 0.0)),
         _ => None,
     }
 }
@@ -122,7 +119,7 @@ pub(crate) fn evaluate(
                 (dir, ra + rb - dist)
             }
         }
-        Side::Particle(..) | Side::Fixed(..) => return false,
+        Side::Particle(..) => return false,
     };
     c.normal = normal;
     c.depth = depth;
@@ -133,7 +130,7 @@ pub(crate) fn evaluate(
 fn velocity(bodies: &[Body], side: Side) -> Vec3 {
     let body = |b: u32| &bodies[b as usize];
     match side {
-        Side::Static(_) | Side::Fixed(..) => Vec3::ZERO,
+        Side::Static(_) => Vec3::ZERO,
         Side::Particle(b, i) => match &body(b).shape {
             Shape::Deformable(d) => d.mesh.particles.vel[i as usize],
             _ => Vec3::ZERO,
@@ -160,7 +157,7 @@ fn velocity(bodies: &[Body], side: Side) -> Vec3 {
 fn displacement(bodies: &[Body], side: Side) -> Vec3 {
     let body = |b: u32| &bodies[b as usize];
     match side {
-        Side::Static(_) | Side::Fixed(..) => Vec3::ZERO,
+        Side::Static(_) => Vec3::ZERO,
         Side::Particle(b, i) => match &body(b).shape {
             Shape::Deformable(d) => d.mesh.particles.pos[i as usize] - d.start[i as usize],
             _ => Vec3::ZERO,
@@ -204,7 +201,7 @@ fn positional_friction(bodies: &mut [Body], c: &Contact, depth: f32, w: f32) {
 fn inv_mass(bodies: &[Body], side: Side) -> f32 {
     let body = |b: u32| &bodies[b as usize];
     match side {
-        Side::Static(_) | Side::Capsule(_) | Side::Fixed(..) => 0.0,
+        Side::Static(_) | Side::Capsule(_) => 0.0,
         Side::Particle(b, i) => match &body(b).shape {
             Shape::Deformable(d) if !body(b).asleep => d.mesh.particles.inv_mass[i as usize],
             _ => 0.0,
@@ -229,7 +226,7 @@ fn apply(bodies: &mut [Body], side: Side, k: Vec3, shift: bool) {
         Side::Particle(b, i) => (b, [i, 0, 0], [1.0, 0.0, 0.0], 1),
         Side::Triangle(b, t, w) => (b, t, w, 3),
         Side::Ball(b) => (b, [0; 3], [1.0, 0.0, 0.0], 0),
-        Side::Static(_) | Side::Capsule(_) | Side::Fixed(..) => return,
+        Side::Static(_) | Side::Capsule(_) => return,
     };
     let body = &mut bodies[b as usize];
     if body.asleep {

@@ -268,6 +268,9 @@ pub struct StepStats {
     pub colliding: u64,
     /// Contacts corrected as resting in stage 6, summed over substeps.
     pub resting: u64,
+    /// Particles stopped where their substep's motion entered a static collider (stage 7),
+    /// summed over substeps.
+    pub swept: u64,
     /// Bodies woken during the step.
     pub woken: u32,
     /// Bodies put back after their step diverged.

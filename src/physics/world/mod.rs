@@ -12,6 +12,7 @@ mod desc;
 mod geometry;
 mod narrow;
 mod statics;
+mod sweep;
 mod tri_tree;
 
 pub use desc::{

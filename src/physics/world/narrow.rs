@@ -6,8 +6,8 @@ use glam::Vec3;
 use super::body::{Body, Deformable, Shape};
 use super::contact::{evaluate, start_velocity, Contact, Side};
 use super::desc::{DeformableKind, StepStats};
-use super::geometry::{closest_on_segment, closest_on_triangle};
-use super::statics::{Static, StaticCollider, TriMesh};
+use super::geometry::closest_on_triangle;
+use super::statics::StaticCollider;
 
 /// Tries one contact; keeps it when the surfaces are within `reach` at the prediction.
 fn push(
@@ -36,7 +36,7 @@ fn push(
 
 fn material_of(bodies: &[Body], statics: &[StaticCollider], side: Side) -> super::desc::Material {
     match side {
-        Side::Static(k) | Side::Fixed(k, _) => statics[k as usize].material,
+        Side::Static(k) => statics[k as usize].material,
         Side::Particle(b, _) | Side::Ball(b) | Side::Capsule(b) | Side::Triangle(b, ..) => {
             bodies[b as usize].material
         }
@@ -68,9 +68,6 @@ pub(crate) fn body_vs_statics(
                         Side::Static(k),
                         reach,
                     );
-                }
-                if let (Static::Mesh(m), DeformableKind::Soft) = (&s.shape, d.kind) {
-                    mesh_features_vs_surface(out, bodies, statics, (i, k), m, reach);
                 }
             }
             Shape::Ball(_) => push(out, bodies, statics, Side::Ball(i), Side::Static(k), reach),
@@ -306,58 +303,6 @@ fn inside_soft(d: &Deformable, x: Vec3) -> bool {
         && x.cmpge(lo).all()
         && x.cmple(hi).all()
         && inside_closed(&d.pred, &d.triangles, x)
-}
-
-/// Vertices and edges of static mesh `k` against the faces of soft body `i`: a wall's corner or a
-/// table's edge can poke between a soft body's particles, which particle tests alone miss. Edges
-/// are sampled inside the body's bounding sphere at the body's feature spacing.
-fn mesh_features_vs_surface(
-    out: &mut Vec<Contact>,
-    bodies: &[Body],
-    statics: &[StaticCollider],
-    (i, k): (u32, u32),
-    mesh: &TriMesh,
-    reach: f32,
-) {
-    let body = &bodies[i as usize];
-    let Shape::Deformable(d) = &body.shape else {
-        return;
-    };
-    let (centre, r) = (body.centre, body.radius);
-    let gap = d.thickness + reach;
-    let (lo, hi) = d.tree.bounds();
-    let (lo, hi) = (lo - Vec3::splat(gap), hi + Vec3::splat(gap));
-    let mut probe = |x: Vec3| {
-        if (x - centre).length_squared() > r * r || x.cmplt(lo).any() || x.cmpgt(hi).any() {
-            return;
-        }
-        if let Touch::Contact(tri) = touch(d, x, gap, 0.0) {
-            let side = Side::Triangle(i, tri, [0.0; 3]);
-            push(out, bodies, statics, Side::Fixed(k, x), side, f32::MAX);
-        }
-    };
-    let (vertices, edges) = mesh.features();
-    for &v in vertices {
-        probe(v);
-    }
-    for &[a, b] in edges {
-        let (a, b) = (vertices[a as usize], vertices[b as usize]);
-        let (q, t) = closest_on_segment(centre, a, b);
-        let off2 = (q - centre).length_squared();
-        if off2 > r * r {
-            continue;
-        }
-        // The chord of the segment inside the sphere, sampled at the feature spacing.
-        let len = (b - a).length();
-        let half = (r * r - off2).sqrt() / len.max(1e-9);
-        let (t0, t1) = ((t - half).max(0.0), (t + half).min(1.0));
-        let n = ((t1 - t0) * len / d.feature_spacing)
-            .ceil()
-            .clamp(1.0, 256.0) as u32;
-        for s in 1..n {
-            probe(a + (b - a) * (t0 + (t1 - t0) * s as f32 / n as f32));
-        }
-    }
 }
 
 /// Whether `x` is behind every face plane of a (convex-ish) closed surface.

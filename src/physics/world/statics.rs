@@ -6,7 +6,7 @@ use glam::{Vec2, Vec3};
 use super::desc::{
     HeightfieldDesc, Material, PlaneDesc, StaticSphereDesc, TriMeshDesc, WorldError,
 };
-use super::geometry::{closest_on_triangle, direction_or, triangle_normal};
+use super::geometry::{closest_on_segment, closest_on_triangle, direction_or, triangle_normal};
 
 /// Nearest surface point of a static collider: outward unit normal and signed distance (negative
 /// inside).
@@ -191,6 +191,11 @@ impl Heightfield {
         (h, n)
     }
 
+    /// Distance between neighbouring samples (metres).
+    pub fn spacing(&self) -> f32 {
+        self.spacing
+    }
+
     /// Terrain height under `(x, z)`.
     pub fn height(&self, x: f32, z: f32) -> f32 {
         self.height_and_normal(x, z).0
@@ -213,9 +218,9 @@ impl Heightfield {
 /// A static triangle soup with its bounding box.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct TriMesh {
-    vertices: Vec<Vec3>,
-    triangles: Vec<[u32; 3]>,
-    normals: Vec<Vec3>,
+    pub(super) vertices: Vec<Vec3>,
+    pub(super) triangles: Vec<[u32; 3]>,
+    pub(super) normals: Vec<Vec3>,
     /// Unique edges `[lo, hi]`, sorted.
     edges: Vec<[u32; 2]>,
     solid_depth: f32,
@@ -240,7 +245,7 @@ impl TriMesh {
         if !(d.solid_depth.is_finite() && d.solid_depth >= 0.0) {
             return Err(WorldError::invalid("solid_depth", d.solid_depth, ">= 0"));
         }
-        let normals = d
+        let normals: Vec<Vec3> = d
             .triangles
             .iter()
             .map(|t| {
@@ -253,14 +258,7 @@ impl TriMesh {
             min = min.min(v);
             max = max.max(v);
         }
-        let mut edges: Vec<[u32; 2]> = d
-            .triangles
-            .iter()
-            .flat_map(|&[a, b, c]| [[a, b], [b, c], [c, a]])
-            .map(|[a, b]| [a.min(b), a.max(b)])
-            .collect();
-        edges.sort_unstable();
-        edges.dedup();
+        let edges = feature_edges(&d.triangles, &normals);
         Ok(Self {
             vertices: d.vertices.clone(),
             triangles: d.triangles.clone(),
@@ -272,9 +270,36 @@ impl TriMesh {
         })
     }
 
-    /// Vertices and unique edges, for testing them against soft bodies' faces.
-    pub fn features(&self) -> (&[Vec3], &[[u32; 2]]) {
-        (&self.vertices, &self.edges)
+    /// A mesh with no solid depth is a sheet: both of its sides are outside.
+    pub fn two_sided(&self) -> bool {
+        self.solid_depth == 0.0
+    }
+
+    /// Calls `f` with the vertices inside the sphere `(centre, r)` and points along the edges'
+    /// chords inside it, `spacing` apart: a wall's corner or a table's edge can poke between a
+    /// soft body's particles, which particle tests alone miss.
+    pub fn feature_points(&self, centre: Vec3, r: f32, spacing: f32, mut f: impl FnMut(Vec3)) {
+        let r2 = r * r;
+        for &v in &self.vertices {
+            if (v - centre).length_squared() <= r2 {
+                f(v);
+            }
+        }
+        for &[a, b] in &self.edges {
+            let (a, b) = (self.vertices[a as usize], self.vertices[b as usize]);
+            let (q, t) = closest_on_segment(centre, a, b);
+            let off2 = (q - centre).length_squared();
+            if off2 > r2 {
+                continue;
+            }
+            let len = (b - a).length();
+            let half = (r2 - off2).sqrt() / len.max(1e-9);
+            let (t0, t1) = ((t - half).max(0.0), (t + half).min(1.0));
+            let n = ((t1 - t0) * len / spacing).ceil().clamp(1.0, 256.0) as u32;
+            for s in 1..n {
+                f(a + (b - a) * (t0 + (t1 - t0) * s as f32 / n as f32));
+            }
+        }
     }
 
     /// Nearest triangle point (faces, edges and vertices): outside when in front of that triangle.
@@ -300,7 +325,12 @@ impl TriMesh {
             }
             let inside = n.dot(p - a) < 0.0;
             let (dir, dist) = direction_or(d, -n);
-            let hit = if inside {
+            let hit = if inside && self.two_sided() {
+                SurfaceHit {
+                    normal: if dist > 0.0 { dir } else { -n },
+                    distance: dist,
+                }
+            } else if inside {
                 if dist > self.solid_depth {
                     continue;
                 }
@@ -318,6 +348,27 @@ impl TriMesh {
         }
         best.map(|(_, h)| h)
     }
+}
+
+/// Unique edges `[lo, hi]`, sorted, where the surface bends or ends: an edge between two
+/// coplanar triangles (a box face's diagonal) is no feature a soft body can catch on.
+fn feature_edges(triangles: &[[u32; 3]], normals: &[Vec3]) -> Vec<[u32; 2]> {
+    let mut edges: Vec<([u32; 2], u32)> = triangles
+        .iter()
+        .enumerate()
+        .flat_map(|(t, &[a, b, c])| [([a, b], t), ([b, c], t), ([c, a], t)])
+        .map(|([a, b], t)| ([a.min(b), a.max(b)], t as u32))
+        .collect();
+    edges.sort_unstable();
+    let mut out: Vec<[u32; 2]> = Vec::new();
+    for run in edges.chunk_by(|x, y| x.0 == y.0) {
+        let first = normals[run[0].1 as usize];
+        let flat = run.len() == 2 && first.dot(normals[run[1].1 as usize]) > 0.9999;
+        if !flat {
+            out.push(run[0].0);
+        }
+    }
+    out
 }
 
 #[cfg(test)]

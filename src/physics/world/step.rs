@@ -3,6 +3,7 @@
 use super::body::{Deformable, Shape};
 use super::contact::{solve_colliding, solve_resting, Side};
 use super::desc::{StepStats, WorldError};
+use super::sweep::{sweep_features, sweep_particles};
 use super::{ball, narrow, BodyHandle, Divergence, World};
 use crate::physics::integrate::check_state;
 use crate::physics::{PhysicsError, StepConfig};
@@ -26,6 +27,11 @@ impl World {
     ///    ballistically in sub-moves against the static colliders, the capsule along its velocity.
     /// 6. **Resting contacts**: whatever still overlaps is pushed apart (positional correction)
     ///    with a fully inelastic impulse and Coulomb friction.
+    /// 7. **Sweep** (also between 5 and 6): each particle's motion over the substep, start to
+    ///    end, is swept against the static colliders; one that entered a surface goes back to the
+    ///    entry point on the side it came from and loses its speed into the surface, so no
+    ///    particle crosses a wall, however fast and however thin. Likewise a static mesh's edge
+    ///    or corner that passed through a soft body's face pushes that face back.
     ///
     /// After the substeps, every awake soft body or cloth is checked: a non-finite state or a
     /// particle faster than the step's `runaway_speed` puts the body back where it ended the last
@@ -60,7 +66,11 @@ impl World {
             self.find_contacts(h, (substeps - k) as f32 * h)?; // 3
             self.resolve_colliding(); // 4
             self.integrate(h)?; // 5
+                                // Before the resting contacts too: they push out of the nearest surface, which for
+                                // a particle past a thin wall's middle is the far one.
+            self.sweep(h);
             self.resolve_resting(h); // 6
+            self.sweep(h); // 7
         }
         self.check_divergence();
         self.update_sleep(dt);
@@ -102,6 +112,13 @@ impl World {
             self.config.resting_iterations,
             h,
         );
+    }
+
+    /// Stage 7.
+    fn sweep(&mut self, h: f32) {
+        let g = self.config.step.environment.gravity.length();
+        self.stats.swept += sweep_features(&mut self.bodies, &self.awake, &self.statics, h, g);
+        self.stats.swept += sweep_particles(&mut self.bodies, &self.awake, &self.statics);
     }
 
     /// Stages 1 and 2 for every awake body.

@@ -117,6 +117,30 @@ impl TriTree {
             })
     }
 
+    /// Calls `f` with every triangle in a leaf whose box overlaps `lo..hi`.
+    pub fn for_each_in_box(&self, lo: Vec3, hi: Vec3, mut f: impl FnMut([u32; 3])) {
+        let mut stack = [0u32; STACK];
+        let mut top = usize::from(!self.nodes.is_empty());
+        while top > 0 {
+            top -= 1;
+            let n = self.nodes[stack[top] as usize];
+            if n.lo.cmpgt(hi).any() || n.hi.cmplt(lo).any() {
+                continue;
+            }
+            if n.count == 0 {
+                if top + 2 <= STACK {
+                    stack[top] = n.first;
+                    stack[top + 1] = n.first + 1;
+                    top += 2;
+                }
+                continue;
+            }
+            for &tri in &self.tris[n.first as usize..(n.first + n.count) as usize] {
+                f(tri);
+            }
+        }
+    }
+
     /// The triangle nearest `x` (faces, edges and vertices) within `within`, and the squared
     /// distance to it; ties (a point nearest a shared edge or vertex) go to the triangle that faces
     /// the point most directly, so a corner resting on a corner pushes along the top face's normal.

@@ -1,0 +1,275 @@
+//! Soft bodies against thin and fast static geometry, with the game's jelly recipe and the default
+//! step: no particle crosses a wall of any thickness at any speed, a thin slab never impales a
+//! falling cube, contacts never add energy, and a stack of cubes settles and sleeps.
+
+use glam::{Quat, Vec3};
+use wobble::game::{add_jelly, box_collider};
+use wobble::physics::world::{BodyHandle, Material, PlaneDesc, TriMeshDesc, World, WorldConfig};
+use wobble::scene::{BoxDesc, JellyDesc, JellyShape, NormalMode};
+
+/// The game jelly's contact skin (metres).
+const SKIN: f32 = 0.02;
+
+/// Energy may rise by this fraction of the start from f32 rounding alone.
+const ENERGY_ROUNDING: f64 = 1e-5;
+
+/// A game jelly cube of side `size` at `centre`, turned by `turn`, moving at `velocity`.
+fn jelly(world: &mut World, size: f32, centre: Vec3, turn: Quat, velocity: Vec3) -> BodyHandle {
+    let desc = JellyDesc {
+        shape: JellyShape::Cube,
+        centre: centre.to_array(),
+        size,
+        color: [0.5; 3],
+        normals: NormalMode::Face,
+        crease_degrees: 60.0,
+        stiffness: 1500.0,
+        velocity: velocity.to_array(),
+    };
+    let h = add_jelly(world, &desc).expect("jelly").handle;
+    let mut mesh = world.mesh(h).expect("mesh").clone();
+    for p in &mut mesh.particles.pos {
+        *p = centre + turn * (*p - centre);
+    }
+    *world.mesh_mut(h).expect("mesh") = mesh;
+    h
+}
+
+fn ground(world: &mut World) {
+    world
+        .add_plane(&PlaneDesc {
+            normal: Vec3::Y,
+            offset: 0.0,
+            material: Material::DEFAULT,
+        })
+        .expect("ground");
+}
+
+/// Total energy of the bodies (kinetic, springs and gravity's potential), joules.
+fn energy(world: &World, bodies: &[BodyHandle]) -> f64 {
+    let env = world.config().step.environment;
+    bodies
+        .iter()
+        .map(|&h| world.mesh(h).expect("mesh").energy(&env))
+        .sum()
+}
+
+/// A wall `thickness` thick whose near face is the plane x = 0 (3 m high, 3 m wide): a box, or a
+/// single two-triangle sheet when the thickness is 0.
+fn wall(thickness: f32) -> TriMeshDesc {
+    if thickness == 0.0 {
+        let (y0, y1, z) = (0.0, 3.0, 1.5);
+        TriMeshDesc {
+            vertices: vec![
+                Vec3::new(0.0, y0, -z),
+                Vec3::new(0.0, y1, -z),
+                Vec3::new(0.0, y1, z),
+                Vec3::new(0.0, y0, z),
+            ],
+            // Facing -x, where the cube comes from.
+            triangles: vec![[0, 1, 2], [0, 2, 3]],
+            solid_depth: 0.0,
+            material: Material::DEFAULT,
+        }
+    } else {
+        box_collider(&BoxDesc {
+            centre: [0.5 * thickness, 1.5, 0.0],
+            half_extents: [0.5 * thickness, 1.5, 1.5],
+            yaw_degrees: 0.0,
+            color: [0.5; 3],
+            casts_shadow: true,
+        })
+    }
+}
+
+/// What a cube thrown face first at a wall did: the farthest any particle got past the wall's
+/// near face (x = 0), and how many particles ended a step past its far face.
+struct Throw {
+    deepest: f32,
+    through: usize,
+    energy_rise: f64,
+}
+
+fn throw_at_wall(thickness: f32, speed: f32) -> Throw {
+    let mut world = World::new(WorldConfig::default()).expect("world");
+    ground(&mut world);
+    world.add_trimesh(&wall(thickness)).expect("wall");
+    let size = 0.3;
+    let start = Vec3::new(-0.5 * size - 0.05, 1.5, 0.0);
+    let cube = jelly(&mut world, size, start, Quat::IDENTITY, Vec3::X * speed);
+    let e0 = energy(&world, &[cube]);
+    let mut t = Throw {
+        deepest: f32::MIN,
+        through: 0,
+        energy_rise: 0.0,
+    };
+    for _ in 0..60 {
+        world.step(1.0 / 60.0).expect("step");
+        let pos = &world.mesh(cube).expect("mesh").particles.pos;
+        for p in pos {
+            t.deepest = t.deepest.max(p.x);
+        }
+        t.through = t
+            .through
+            .max(pos.iter().filter(|p| p.x > thickness).count());
+        t.energy_rise = t.energy_rise.max(energy(&world, &[cube]) - e0);
+    }
+    t
+}
+
+#[test]
+fn no_particle_crosses_a_wall_of_any_thickness_at_any_speed() {
+    let mut worst = (f32::MIN, 0.0, 0.0);
+    let mut failures = Vec::new();
+    for thickness in [0.0f32, 0.01, 0.05, 0.10] {
+        for speed in [10.0f32, 30.0, 60.0, 120.0] {
+            let t = throw_at_wall(thickness, speed);
+            println!(
+                "wall {thickness} m, {speed} m/s: deepest {:.4} m past the near face, {} past \
+                 the far face, energy rise {:.3} J",
+                t.deepest, t.through, t.energy_rise
+            );
+            if t.deepest > worst.0 {
+                worst = (t.deepest, thickness, speed);
+            }
+            if t.through > 0 || t.deepest > 0.0 {
+                failures.push((thickness, speed, t.deepest, t.through));
+            }
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "particles crossed the near face (thickness, speed, deepest, through): {failures:?}"
+    );
+}
+
+/// Winding number of a closed triangle surface around `x` (1 inside, 0 outside), from the solid
+/// angles of its triangles: it holds for a crumpled, non-convex body too.
+fn winding(pos: &[Vec3], triangles: &[[u32; 3]], x: Vec3) -> f32 {
+    let mut total = 0.0f64;
+    for t in triangles {
+        let [a, b, c] = t.map(|k| (pos[k as usize] - x).as_dvec3());
+        let (la, lb, lc) = (a.length(), b.length(), c.length());
+        let det = a.dot(b.cross(c));
+        let div = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+        total += 2.0 * det.atan2(div);
+    }
+    (total / (4.0 * std::f64::consts::PI)) as f32
+}
+
+/// Distance from `x` to the nearest triangle of a surface.
+fn depth_inside(pos: &[Vec3], triangles: &[[u32; 3]], x: Vec3) -> f32 {
+    triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|k| pos[k as usize]);
+            (wobble::physics::world::closest_on_triangle(x, a, b, c).0 - x).length()
+        })
+        .fold(f32::MAX, f32::min)
+}
+
+/// Points along the twelve edges of an axis-aligned box, every centimetre.
+fn box_edge_points(centre: Vec3, half: Vec3) -> Vec<Vec3> {
+    let mut points = Vec::new();
+    let corner = |i: u32| {
+        centre
+            + half
+                * Vec3::new(
+                    if i & 1 == 0 { -1.0 } else { 1.0 },
+                    if i & 2 == 0 { -1.0 } else { 1.0 },
+                    if i & 4 == 0 { -1.0 } else { 1.0 },
+                )
+    };
+    for i in 0..8u32 {
+        for bit in [1u32, 2, 4] {
+            if i & bit != 0 {
+                continue;
+            }
+            let (a, b) = (corner(i), corner(i | bit));
+            let n = ((b - a).length() / 0.01).ceil() as u32;
+            points.extend((0..=n).map(|k| a + (b - a) * (k as f32 / n as f32)));
+        }
+    }
+    points
+}
+
+/// What a cube dropped on a slab did: the deepest any slab edge point got inside the body's
+/// surface (metres), particles that ended a step inside the slab, and the largest rise of total
+/// energy over the start.
+struct Drop {
+    edge_inside: f32,
+    in_slab: usize,
+    energy_rise: f64,
+    e0: f64,
+}
+
+fn drop_on_slab(thickness: f32, turn: Quat, offset: f32) -> Drop {
+    let mut world = World::new(WorldConfig::default()).expect("world");
+    ground(&mut world);
+    let (slab_centre, half) = (
+        Vec3::new(0.0, 1.0, 0.0),
+        Vec3::new(0.6, 0.5 * thickness, 0.6),
+    );
+    let slab = box_collider(&BoxDesc {
+        centre: slab_centre.to_array(),
+        half_extents: half.to_array(),
+        yaw_degrees: 0.0,
+        color: [0.5; 3],
+        casts_shadow: true,
+    });
+    world.add_trimesh(&slab).expect("slab");
+    let start = Vec3::new(offset, 11.0, 0.1);
+    let cube = jelly(&mut world, 0.5, start, turn, Vec3::ZERO);
+    let edges = box_edge_points(slab_centre, half);
+    let e0 = energy(&world, &[cube]);
+    let mut d = Drop {
+        edge_inside: 0.0,
+        in_slab: 0,
+        energy_rise: f64::MIN,
+        e0,
+    };
+    for _ in 0..180 {
+        world.step(1.0 / 60.0).expect("step");
+        let pos = &world.mesh(cube).expect("mesh").particles.pos;
+        let tris = world.triangles(cube).expect("triangles");
+        for &x in &edges {
+            if winding(pos, tris, x) > 0.5 {
+                d.edge_inside = d.edge_inside.max(depth_inside(pos, tris, x));
+            }
+        }
+        let inside_slab = |p: &&Vec3| ((**p - slab_centre).abs() - half).max_element() < 0.0;
+        d.in_slab = d.in_slab.max(pos.iter().filter(inside_slab).count());
+        d.energy_rise = d.energy_rise.max(energy(&world, &[cube]) - e0);
+    }
+    d
+}
+
+#[test]
+fn a_tilted_cube_dropped_from_ten_metres_is_never_impaled_by_a_thin_slab() {
+    let tilts = [
+        ("45 deg", Quat::from_rotation_z(45f32.to_radians())),
+        (
+            "30/30 deg",
+            Quat::from_rotation_x(30f32.to_radians()) * Quat::from_rotation_z(30f32.to_radians()),
+        ),
+    ];
+    let mut failures = Vec::new();
+    for thickness in [0.01f32, 0.04, 0.10] {
+        for (name, turn) in tilts {
+            // Onto the middle of the slab, and across its edge.
+            for offset in [0.0f32, 0.6] {
+                let d = drop_on_slab(thickness, turn, offset);
+                println!(
+                    "slab {thickness} m, tilt {name}, {offset} m off centre: slab edge at most \
+                     {:.4} m inside the body, {} particles in the slab, energy rise {:.4} J of \
+                     {:.1} J",
+                    d.edge_inside, d.in_slab, d.energy_rise, d.e0
+                );
+                // Within the 2 cm skin: the edge may dent the surface, never run through it.
+                if d.edge_inside > SKIN || d.in_slab > 0 || d.energy_rise > ENERGY_ROUNDING * d.e0 {
+                    failures.push((thickness, name, offset));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "failed: {failures:?}");
+}
