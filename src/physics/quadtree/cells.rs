@@ -2,12 +2,13 @@
 //! doubly-linked lists (O(1) link/unlink, no allocation once the slots exist), and the geometry
 //! of one square grid of cells.
 
-use glam::Vec2;
+use glam::{DVec2, Vec2};
 
 use super::{ObjectId, QuadtreeError};
 
 /// "No slot": ends a list, marks a free slot's cell.
 pub(super) const NIL: u32 = u32::MAX;
+const _: () = assert!(NIL == u32::from_ne_bytes([0xff; 4]));
 
 /// What a query reads for every object it walks past, kept together (16 bytes) so a list walk
 /// touches one cache line per object.
@@ -35,12 +36,17 @@ pub(super) struct Slots {
 
 impl Slots {
     pub fn new(cells: usize) -> Self {
+        // Every head starts as NIL (all bits set), written as bytes: one memset, where
+        // `vec![NIL; cells]` is an element loop that takes a third of a second for a depth-12
+        // tree in an unoptimised build.
+        let mut heads = vec![0u32; cells];
+        bytemuck::cast_slice_mut::<u32, u8>(&mut heads).fill(0xff);
         Self {
             nodes: Vec::new(),
             prev: Vec::new(),
             cell: Vec::new(),
             user: Vec::new(),
-            heads: vec![NIL; cells],
+            heads,
             free: NIL,
             len: 0,
         }
@@ -206,24 +212,36 @@ impl Slots {
 /// One square grid of `n * n` cells of side `size`, stored from `offset` in [`Slots::heads`],
 /// row-major (z rows, x columns).
 ///
+/// Cell maths is done in `f64` on offsets from the grid's corner (`min`, exactly the world's
+/// centre minus its half-width): a point's offset is the difference of its `f32` coordinate and
+/// the corner, exact in `f64` for any point near the grid, so a cell is found as precisely 1e6 m
+/// from the origin as at it, even where the cells are smaller than the `f32` spacing of the
+/// coordinates there.
+///
 /// Positions outside the grid map to the border cells (index clamping). Because clamping is
 /// monotonic, "the cell range of a box contains the cell of every point in the box" still holds
 /// for points and boxes outside the grid, which is what keeps out-of-bounds objects findable.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Level {
-    min: Vec2,
-    size: f32,
-    inv_size: f32,
+    min: DVec2,
+    size: f64,
+    inv_size: f64,
     n: u32,
     offset: u32,
     /// How far a query box is grown to reach every cell whose loose bounds it may touch.
-    pad: f32,
+    pad: f64,
 }
 
-/// Extra query growth, as a fraction of a cell, that absorbs `f32` rounding in the cell
-/// computations and in the exact tests (worst case a few ulps of the world size; 1/64 of a cell
-/// is orders of magnitude more for any depth up to the limit).
-const SLACK: f32 = 1.0 / 64.0;
+/// Extra query growth, as a fraction of a cell, that absorbs rounding in the cell computations
+/// and in the overlap tests near the grid: `f64` rounding there is about 2^-40 of a cell at the
+/// depth limit, so 1/64 of a cell is orders of magnitude more.
+const SLACK: f64 = 1.0 / 64.0;
+
+/// Far from the grid (a query or ray starting 1e12 m away) the rounding grows with the
+/// magnitudes involved instead: each computed bound is also moved out by `GUARD` times the
+/// magnitudes it was computed from, 8 times the `f64` rounding bound of the few operations
+/// behind it, so no distance makes a query miss a cell.
+const GUARD: f64 = 1.0 / (1u64 << 50) as f64;
 
 /// An inclusive range of cell columns and rows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -235,9 +253,9 @@ pub(super) struct CellRange {
 }
 
 impl Level {
-    /// `reach` is the largest radius an object in this grid may have (half a cell for
-    /// looseness 2): queries grow by it.
-    pub fn new(min: Vec2, size: f32, n: u32, offset: u32, reach: f32) -> Self {
+    /// A grid with its corner at `min` (x, z) and cells of side `size`. `reach` is the largest
+    /// radius an object in this grid may have (half a cell for looseness 2): queries grow by it.
+    pub fn new(min: DVec2, size: f64, n: u32, offset: u32, reach: f64) -> Self {
         Self {
             min,
             size,
@@ -248,18 +266,25 @@ impl Level {
         }
     }
 
-    /// Column (or row) of a coordinate, clamped into the grid. NaN maps to 0.
+    /// The offset of `p` from the grid's corner, in `f64`.
     #[inline]
-    fn coord(&self, v: f32, min: f32) -> u32 {
+    fn rel(&self, p: Vec2) -> DVec2 {
+        p.as_dvec2() - self.min
+    }
+
+    /// Column (or row) of an offset from the corner, clamped into the grid. NaN maps to 0.
+    #[inline]
+    fn coord(&self, v: f64) -> u32 {
         // `as` truncates toward zero and saturates; after the clamp that equals `floor` (values
         // in (-1, 0) go to 0 either way) without `floor`'s libm call on baseline x86-64.
-        let i = ((v - min) * self.inv_size) as i32;
+        let i = (v * self.inv_size) as i32;
         i.clamp(0, self.n as i32 - 1) as u32
     }
 
     #[inline]
     pub fn cell_xz(&self, p: Vec2) -> (u32, u32) {
-        (self.coord(p.x, self.min.x), self.coord(p.y, self.min.y))
+        let r = self.rel(p);
+        (self.coord(r.x), self.coord(r.y))
     }
 
     /// Index into [`Slots::heads`] of the cell holding `p`.
@@ -285,16 +310,32 @@ impl Level {
         self.offset as usize..(self.offset + self.n * self.n) as usize
     }
 
+    /// The columns (or rows) whose loose bounds may reach `lo - grow ..= hi + grow`, `lo` and
+    /// `hi` offsets from the corner.
+    #[inline]
+    fn span(&self, lo: f64, hi: f64, grow: f64) -> (u32, u32) {
+        let below = grow + self.pad + GUARD * (lo.abs() + grow);
+        let above = grow + self.pad + GUARD * (hi.abs() + grow);
+        (self.coord(lo - below), self.coord(hi + above))
+    }
+
     /// Cells whose loose bounds may overlap the box `min..=max`.
     #[inline]
     pub fn range(&self, min: Vec2, max: Vec2) -> CellRange {
-        let (lo, hi) = (min - self.pad, max + self.pad);
-        CellRange {
-            x0: self.coord(lo.x, self.min.x),
-            x1: self.coord(hi.x, self.min.x),
-            z0: self.coord(lo.y, self.min.y),
-            z1: self.coord(hi.y, self.min.y),
-        }
+        let (lo, hi) = (self.rel(min), self.rel(max));
+        let (x0, x1) = self.span(lo.x, hi.x, 0.0);
+        let (z0, z1) = self.span(lo.y, hi.y, 0.0);
+        CellRange { x0, x1, z0, z1 }
+    }
+
+    /// Cells whose loose bounds may overlap the circle `(centre, radius)` (its bounding box,
+    /// not rounded to `f32`).
+    #[inline]
+    pub fn range_circle(&self, centre: Vec2, radius: f32) -> CellRange {
+        let (c, r) = (self.rel(centre), f64::from(radius));
+        let (x0, x1) = self.span(c.x, c.x, r);
+        let (z0, z1) = self.span(c.y, c.y, r);
+        CellRange { x0, x1, z0, z1 }
     }
 
     /// Calls `f(x0, x1, z)` for each row `z` of cells whose loose bounds may touch the segment
@@ -307,42 +348,58 @@ impl Level {
         max_t: f32,
         mut f: impl FnMut(u32, u32, u32),
     ) {
-        // `0 * inf` would be NaN: an axis the ray does not move along stays at the origin.
-        let at = |o: f32, d: f32, t: f32| if d == 0.0 { o } else { o + d * t };
-        let end_z = at(origin.y, dir.y, max_t);
-        let rows = (
-            self.coord(origin.y.min(end_z) - self.pad, self.min.y),
-            self.coord(origin.y.max(end_z) + self.pad, self.min.y),
-        );
-        for z in rows.0..=rows.1 {
-            // The row's band of z, grown like a query box; the border rows also stand for
-            // everything beyond them (clamped cells), so their band runs to infinity.
-            let lo = if z == 0 {
-                f32::NEG_INFINITY
+        let (o, d, max_t) = (self.rel(origin), dir.as_dvec2(), f64::from(max_t));
+        // One coordinate at t, with a bound on its rounding (GUARD times the magnitudes it is
+        // made of). `0 * inf` would be NaN: an axis the ray does not move along stays at the
+        // origin. An infinite coordinate needs no guard.
+        let at = |o: f64, d: f64, t: f64| {
+            let s = if d == 0.0 { 0.0 } else { d * t };
+            let v = o + s;
+            let guard = if v.is_finite() {
+                GUARD * (o.abs() + s.abs())
             } else {
-                self.min.y + z as f32 * self.size - self.pad
+                0.0
+            };
+            (v, guard)
+        };
+        // The cells reached from the coordinates at two values of t, grown like a query box.
+        let cover = |(a, ga): (f64, f64), (b, gb): (f64, f64)| {
+            let lo = (a - ga).min(b - gb) - self.pad;
+            let hi = (a + ga).max(b + gb) + self.pad;
+            (self.coord(lo), self.coord(hi))
+        };
+        let rows = cover(at(o.y, d.y, 0.0), at(o.y, d.y, max_t));
+        for z in rows.0..=rows.1 {
+            // The row's band of z, grown like a query box and by the rounding of the t's below;
+            // the border rows also stand for everything beyond them (clamped cells), so their
+            // band runs to infinity.
+            let g = GUARD * o.y.abs();
+            let lo = if z == 0 {
+                f64::NEG_INFINITY
+            } else {
+                let v = f64::from(z) * self.size - self.pad;
+                v - g - GUARD * v.abs()
             };
             let hi = if z + 1 == self.n {
-                f32::INFINITY
+                f64::INFINITY
             } else {
-                self.min.y + (z + 1) as f32 * self.size + self.pad
+                let v = f64::from(z + 1) * self.size + self.pad;
+                v + g + GUARD * v.abs()
             };
-            let (t0, t1) = if dir.y == 0.0 {
-                if origin.y < lo || origin.y > hi {
+            let (t0, t1) = if d.y == 0.0 {
+                if o.y < lo || o.y > hi {
                     continue;
                 }
                 (0.0, max_t)
             } else {
-                let (a, b) = ((lo - origin.y) / dir.y, (hi - origin.y) / dir.y);
+                let (a, b) = ((lo - o.y) / d.y, (hi - o.y) / d.y);
                 (a.min(b).max(0.0), a.max(b).min(max_t))
             };
             // No NaN here: callers pass a non-NaN max_t, and min/max drop a NaN operand.
             if t0 > t1 {
                 continue;
             }
-            let (xa, xb) = (at(origin.x, dir.x, t0), at(origin.x, dir.x, t1));
-            let x0 = self.coord(xa.min(xb) - self.pad, self.min.x);
-            let x1 = self.coord(xa.max(xb) + self.pad, self.min.x);
+            let (x0, x1) = cover(at(o.x, d.x, t0), at(o.x, d.x, t1));
             f(x0, x1, z);
         }
     }
@@ -378,7 +435,7 @@ mod tests {
 
     #[test]
     fn coordinates_clamp_to_border_cells() {
-        let l = Level::new(Vec2::new(-8.0, -8.0), 2.0, 8, 0, 1.0);
+        let l = Level::new(DVec2::new(-8.0, -8.0), 2.0, 8, 0, 1.0);
         assert_eq!(l.cell_xz(Vec2::new(-8.0, 7.99)), (0, 7));
         assert_eq!(l.cell_xz(Vec2::new(-1e30, 1e30)), (0, 7));
         assert_eq!(l.cell_xz(Vec2::new(8.0, -8.5)), (7, 0));
@@ -397,7 +454,7 @@ mod tests {
 
     #[test]
     fn segment_rows_cover_a_diagonal_and_beyond_the_border() {
-        let l = Level::new(Vec2::ZERO, 1.0, 4, 0, 0.5);
+        let l = Level::new(DVec2::ZERO, 1.0, 4, 0, 0.5);
         let mut rows = Vec::new();
         l.segment_rows(
             Vec2::new(0.5, 0.5),

@@ -2,7 +2,7 @@
 
 use glam::{Vec2, Vec3};
 
-use super::cells::{Level, Node, Slots, NIL};
+use super::cells::{CellRange, Level, Node, Slots, NIL};
 use super::{
     check_sphere, circle_overlaps_box, circle_overlaps_segment, circles_overlap, ordered,
     BroadPhase, ObjectId, QuadtreeError,
@@ -45,9 +45,8 @@ impl UniformGrid {
             half_width: w,
             cells_per_side: n,
         } = *desc;
-        let min = centre - w;
-        let max = centre + w;
-        if !(centre.is_finite() && w.is_finite() && w > 0.0 && min.is_finite() && max.is_finite()) {
+        let (lo, hi) = (centre - w, centre + w);
+        if !(centre.is_finite() && w.is_finite() && w > 0.0 && lo.is_finite() && hi.is_finite()) {
             return Err(QuadtreeError::InvalidWorld {
                 centre,
                 half_width: w,
@@ -64,9 +63,11 @@ impl UniformGrid {
             });
         }
         let reach = 0.5 * size;
+        // The corner in f64: exactly centre - W (both are f32), wherever the world sits.
+        let min = centre.as_dvec2() - f64::from(w);
         Ok(Self {
             desc: *desc,
-            level: Level::new(min, size, n, 0, reach),
+            level: Level::new(min, f64::from(size), n, 0, f64::from(reach)),
             reach,
             oversize: n * n,
             slots: Slots::new((n * n) as usize + 1),
@@ -96,9 +97,9 @@ impl UniformGrid {
         self.slots.walk_cells(cell..cell + 1, f);
     }
 
-    fn visit_box(&self, min: Vec2, max: Vec2, mut f: impl FnMut(u32, &Node)) {
-        self.slots
-            .walk_range(&self.level, self.level.range(min, max), &mut f);
+    /// Walks the objects in the cells `r` and the oversize list.
+    fn visit(&self, r: CellRange, mut f: impl FnMut(u32, &Node)) {
+        self.slots.walk_range(&self.level, r, &mut f);
         self.walk(self.oversize, &mut f);
     }
 
@@ -115,9 +116,7 @@ impl UniformGrid {
                 f(p, q);
             }
         };
-        let r = self
-            .level
-            .range(nb.centre - nb.radius, nb.centre + nb.radius);
+        let r = self.level.range_circle(nb.centre, nb.radius);
         if big {
             self.slots.walk_range(&self.level, r, &mut report);
             self.walk(self.oversize, &mut |a, na| {
@@ -191,7 +190,7 @@ impl BroadPhase for UniformGrid {
         if !(centre.is_finite() && radius >= 0.0) {
             return;
         }
-        self.visit_box(centre - radius, centre + radius, |s, n| {
+        self.visit(self.level.range_circle(centre, radius), |s, n| {
             if circles_overlap(n.centre, n.radius, centre, radius) {
                 out.push(self.slots.user[s as usize]);
             }
@@ -202,7 +201,7 @@ impl BroadPhase for UniformGrid {
         if !(min.x <= max.x && min.y <= max.y) {
             return;
         }
-        self.visit_box(min, max, |s, n| {
+        self.visit(self.level.range(min, max), |s, n| {
             if circle_overlaps_box(n.centre, n.radius, min, max) {
                 out.push(self.slots.user[s as usize]);
             }

@@ -15,9 +15,20 @@
 //! Queries append user ids to a caller-owned `Vec` (the caller clears it) and allocate nothing
 //! themselves once that `Vec` has grown to the size it needs.
 //!
+//! Precision does not depend on where the world sits. The shape tests widen their `f32` inputs
+//! to `f64` and work on differences of them (centre minus centre, centre minus ray origin), so
+//! they give the exact answer for the given `f32` numbers except within about 1e-15 of the sizes
+//! involved from a knife edge (the radii; for a ray, also its origin's distance to the centre).
+//! Cells and query ranges are computed in `f64` from offsets to the grid's corner, with slack for
+//! rounding, so the quadtree and the grid report exactly what the shape tests accept even when
+//! their cells are smaller than the `f32` spacing of the coordinates (5 cm cells 1e6 m out). The
+//! property tests check all three against an f64 reference for worlds centred up to 1e6 m away,
+//! at depth 12, with objects up to 1e8 m across, accepting either answer only within 1e-12 of
+//! those sizes from a knife edge.
+//!
 //! Everything is deterministic: the order of reported ids and pairs depends only on the sequence
-//! of inserts, moves and removes (no hashing, no pointers, plain IEEE `f32` arithmetic), so native
-//! and wasm32 runs agree.
+//! of inserts, moves and removes (no hashing, no pointers, plain IEEE `f32` and `f64` arithmetic),
+//! so native and wasm32 runs agree.
 
 mod brute;
 mod cells;

@@ -2,7 +2,7 @@
 
 use glam::{Vec2, Vec3};
 
-use super::cells::{Level, Node, Slots, NIL};
+use super::cells::{CellRange, Level, Node, Slots, NIL};
 use super::{
     check_sphere, circle_overlaps_box, circle_overlaps_segment, circles_overlap, ordered,
     BroadPhase, ObjectId, QuadtreeError,
@@ -74,9 +74,9 @@ impl Quadtree {
             half_width: w,
             max_depth,
         } = *desc;
-        let min = centre - w;
         let world_ok = centre.is_finite() && w.is_finite() && w > 0.0;
-        if !(world_ok && min.is_finite() && (centre + w).is_finite() && (2.0 * w).is_finite()) {
+        let (lo, hi) = (centre - w, centre + w);
+        if !(world_ok && lo.is_finite() && hi.is_finite() && (2.0 * w).is_finite()) {
             return Err(QuadtreeError::InvalidWorld {
                 centre,
                 half_width: w,
@@ -92,12 +92,15 @@ impl Quadtree {
         }
         let mut levels = Vec::with_capacity(max_depth as usize + 1);
         let mut half_size = Vec::with_capacity(max_depth as usize + 1);
+        // The corner in f64: exactly centre - W (both are f32), wherever the world sits.
+        let min = centre.as_dvec2() - f64::from(w);
         let mut offset = 0u32;
         for d in 0..=max_depth {
             let n = 1u32 << d;
             // Division by a power of two is exact, so these are exactly W / 2^d and 2W / 2^d.
             let half = w / n as f32;
-            levels.push(Level::new(min, 2.0 * half, n, offset, half));
+            let half64 = f64::from(half);
+            levels.push(Level::new(min, 2.0 * half64, n, offset, half64));
             half_size.push(half);
             offset += n * n;
         }
@@ -234,15 +237,15 @@ impl Quadtree {
     }
 
     /// Walks every object in the cells, at every non-empty depth, whose loose bounds may overlap
-    /// the box `min..=max`; `f` gets the slot and its node.
-    fn visit_box(&self, min: Vec2, max: Vec2, mut f: impl FnMut(u32, &Node)) {
+    /// the query whose cells at a level are `range(level)`; `f` gets the slot and its node.
+    fn visit(&self, range: impl Fn(&Level) -> CellRange, mut f: impl FnMut(u32, &Node)) {
         for (level, _) in self
             .levels
             .iter()
             .zip(&self.level_len)
             .filter(|(_, &n)| n > 0)
         {
-            self.slots.walk_range(level, level.range(min, max), &mut f);
+            self.slots.walk_range(level, range(level), &mut f);
         }
     }
 
@@ -253,11 +256,14 @@ impl Quadtree {
         if !(centre.is_finite() && radius >= 0.0) {
             return;
         }
-        self.visit_box(centre - radius, centre + radius, |s, n| {
-            if circles_overlap(n.centre, n.radius, centre, radius) {
-                out.push(self.slots.user[s as usize]);
-            }
-        });
+        self.visit(
+            |l| l.range_circle(centre, radius),
+            |s, n| {
+                if circles_overlap(n.centre, n.radius, centre, radius) {
+                    out.push(self.slots.user[s as usize]);
+                }
+            },
+        );
     }
 
     /// [`Quadtree::query_circle`] for a sphere; its y is ignored.
@@ -271,11 +277,14 @@ impl Quadtree {
         if !(min.x <= max.x && min.y <= max.y) {
             return;
         }
-        self.visit_box(min, max, |s, n| {
-            if circle_overlaps_box(n.centre, n.radius, min, max) {
-                out.push(self.slots.user[s as usize]);
-            }
-        });
+        self.visit(
+            |l| l.range(min, max),
+            |s, n| {
+                if circle_overlaps_box(n.centre, n.radius, min, max) {
+                    out.push(self.slots.user[s as usize]);
+                }
+            },
+        );
     }
 
     /// Appends (does not clear) every object touched by the segment `origin + t * dir`,
@@ -354,7 +363,6 @@ impl Quadtree {
         let nb = self.slots.nodes[b];
         let user_b = self.slots.user[b];
         let db = self.depth[b] as usize;
-        let (min, max) = (nb.centre - nb.radius, nb.centre + nb.radius);
         let mut report = |a: u32, na: &Node| {
             if circles_overlap(na.centre, na.radius, nb.centre, nb.radius) {
                 let (p, q) = ordered(self.slots.user[a as usize], user_b);
@@ -366,11 +374,11 @@ impl Quadtree {
                 continue;
             }
             if d == db {
-                self.slots
-                    .walk_earlier(level, level.range(min, max), b, &mut report);
+                let r = level.range_circle(nb.centre, nb.radius);
+                self.slots.walk_earlier(level, r, b, &mut report);
             } else if plan.searches(db, d) {
-                self.slots
-                    .walk_range(level, level.range(min, max), &mut report);
+                let r = level.range_circle(nb.centre, nb.radius);
+                self.slots.walk_range(level, r, &mut report);
             }
         }
     }
@@ -686,6 +694,47 @@ mod tests {
         t.move_object(far, at(-1e7, 1e7), 0.5).unwrap();
         assert_eq!(t.location(far), Ok((5, 0, 31)));
         assert_eq!(t.remove(far), Ok(1));
+    }
+
+    #[test]
+    fn far_from_the_origin_tiny_cells_still_find_every_hit() {
+        // Depth-12 cells (4.9 cm) smaller than the f32 spacing 1e6 m out (6.25 cm).
+        let mut t = Quadtree::new(&QuadtreeDesc {
+            centre: Vec2::new(1e6, -1e6),
+            half_width: 100.0,
+            max_depth: 12,
+        })
+        .unwrap();
+        let (o, dir) = (Vec2::new(1e6 - 30.0, -1e6 - 20.0), Vec2::new(0.7, 0.3));
+        let mut expected = Vec::new();
+        for i in 0..400u32 {
+            // Points along the ray, rounded to f32: up to 3 cm off it, against 2 cm radii.
+            let p = o + dir * (i as f32 * 0.06);
+            t.insert(at(p.x, p.y), 0.02, i).unwrap();
+            if circle_overlaps_segment(p, 0.02, o, dir, f32::INFINITY) {
+                expected.push(i);
+            }
+        }
+        let mut out = Vec::new();
+        t.query_ray(o, dir, f32::INFINITY, &mut out);
+        out.sort_unstable();
+        assert_eq!(out, expected);
+        assert!(expected.len() > 50 && expected.len() < 350);
+        // Every object touches the next one's circle or not exactly as the shared test says.
+        let mut pairs = Vec::new();
+        t.pairs_into(&mut pairs);
+        pairs.sort_unstable();
+        let mut brute = Vec::new();
+        for a in 0..400usize {
+            for b in a + 1..400 {
+                let (pa, pb) = (t.slots.nodes[a].centre, t.slots.nodes[b].centre);
+                if circles_overlap(pa, 0.02, pb, 0.02) {
+                    brute.push((a as u32, b as u32));
+                }
+            }
+        }
+        assert!(!brute.is_empty());
+        assert_eq!(pairs, brute);
     }
 
     #[test]
