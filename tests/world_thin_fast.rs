@@ -2,10 +2,13 @@
 //! step: no particle crosses a wall of any thickness at any speed, a thin slab never impales a
 //! falling cube, contacts never add energy, and a stack of cubes settles and sleeps.
 
+mod world_common;
+
 use glam::{Quat, Vec3};
 use wobble::game::{add_jelly, box_collider};
-use wobble::physics::world::{BodyHandle, Material, PlaneDesc, TriMeshDesc, World, WorldConfig};
+use wobble::physics::world::{BodyHandle, Material, TriMeshDesc, World, WorldConfig};
 use wobble::scene::{BoxDesc, JellyDesc, JellyShape, NormalMode};
+use world_common::world_with_ground;
 
 /// The game jelly's contact skin (metres).
 const SKIN: f32 = 0.02;
@@ -32,16 +35,6 @@ fn jelly(world: &mut World, size: f32, centre: Vec3, turn: Quat, velocity: Vec3)
     }
     *world.mesh_mut(h).expect("mesh") = mesh;
     h
-}
-
-fn ground(world: &mut World) {
-    world
-        .add_plane(&PlaneDesc {
-            normal: Vec3::Y,
-            offset: 0.0,
-            material: Material::DEFAULT,
-        })
-        .expect("ground");
 }
 
 /// Total energy of the bodies (kinetic, springs and gravity's potential), joules.
@@ -90,8 +83,7 @@ struct Throw {
 }
 
 fn throw_at_wall(thickness: f32, speed: f32) -> Throw {
-    let mut world = World::new(WorldConfig::default()).expect("world");
-    ground(&mut world);
+    let mut world = world_with_ground(WorldConfig::default(), Material::DEFAULT);
     world.add_trimesh(&wall(thickness)).expect("wall");
     let size = 0.3;
     let start = Vec3::new(-0.5 * size - 0.05, 1.5, 0.0);
@@ -203,8 +195,7 @@ struct Drop {
 }
 
 fn drop_on_slab(thickness: f32, turn: Quat, offset: f32) -> Drop {
-    let mut world = World::new(WorldConfig::default()).expect("world");
-    ground(&mut world);
+    let mut world = world_with_ground(WorldConfig::default(), Material::DEFAULT);
     let (slab_centre, half) = (
         Vec3::new(0.0, 1.0, 0.0),
         Vec3::new(0.6, 0.5 * thickness, 0.6),
@@ -278,8 +269,7 @@ fn a_tilted_cube_dropped_from_ten_metres_is_never_impaled_by_a_thin_slab() {
 /// sleeps within 10 s, and its energy never rises.
 #[test]
 fn five_stacked_cubes_settle_and_sleep_within_ten_seconds() {
-    let mut world = World::new(WorldConfig::default()).expect("world");
-    ground(&mut world);
+    let mut world = world_with_ground(WorldConfig::default(), Material::DEFAULT);
     let cubes: Vec<_> = (0..5)
         .map(|k| {
             // A centimetre apart, skins (2 cm each) included.

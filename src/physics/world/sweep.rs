@@ -164,12 +164,18 @@ pub(crate) fn sweep_particles(
             if matches!(s.shape, Static::Plane { .. }) || !s.may_touch(centre, radius) {
                 continue;
             }
+            // Under terrain is always pushed up, the way it came from; only a move longer than
+            // the skin can pass a ridge and come out beyond it.
+            let shortest = match s.shape {
+                Static::Heightfield(_) => d.thickness,
+                _ => 0.0,
+            };
             let p = &mut d.mesh.particles;
             for k in 0..p.len() {
-                if p.inv_mass[k] <= 0.0 {
+                let (from, to) = (d.start[k], p.pos[k]);
+                if p.inv_mass[k] <= 0.0 || (to - from).length_squared() < shortest * shortest {
                     continue;
                 }
-                let (from, to) = (d.start[k], p.pos[k]);
                 let Some(hit) = s.entry(from, to) else {
                     continue;
                 };

@@ -128,11 +128,7 @@ impl TriTree {
                 continue;
             }
             if n.count == 0 {
-                if top + 2 <= STACK {
-                    stack[top] = n.first;
-                    stack[top + 1] = n.first + 1;
-                    top += 2;
-                }
+                push_children(&mut stack, &mut top, n.first);
                 continue;
             }
             for &tri in &self.tris[n.first as usize..(n.first + n.count) as usize] {
@@ -159,11 +155,7 @@ impl TriTree {
                 continue;
             }
             if n.count == 0 {
-                if top + 2 <= STACK {
-                    stack[top] = n.first;
-                    stack[top + 1] = n.first + 1;
-                    top += 2;
-                }
+                push_children(&mut stack, &mut top, n.first);
                 continue;
             }
             for &tri in &self.tris[n.first as usize..(n.first + n.count) as usize] {
@@ -193,6 +185,15 @@ impl TriTree {
             }
         }
         best.map(|(d2, _, tri)| (d2, tri))
+    }
+}
+
+/// Pushes an inner node's two children (side by side from `first`) onto a query's stack.
+fn push_children(stack: &mut [u32; STACK], top: &mut usize, first: u32) {
+    if *top + 2 <= STACK {
+        stack[*top] = first;
+        stack[*top + 1] = first + 1;
+        *top += 2;
     }
 }
 
