@@ -66,8 +66,9 @@ impl World {
             self.find_contacts(h, (substeps - k) as f32 * h)?; // 3
             self.resolve_colliding(); // 4
             self.integrate(h)?; // 5
-                                // Before the resting contacts too: they push out of the nearest surface, which for
-                                // a particle past a thin wall's middle is the far one.
+
+            // 7 before 6 as well: resting contacts push out of the nearest surface, which for a
+            // particle past a thin wall's middle is the far one.
             self.sweep(h);
             self.resolve_resting(h); // 6
             self.sweep(h); // 7
