@@ -118,6 +118,13 @@ impl App {
         self.steps += u64::from(n);
     }
 
+    /// One fixed step driven by `input` (a replay's step): the frame's update, then the step.
+    pub fn step_with(&mut self, input: &InputState) {
+        self.input = input.sanitized();
+        self.game.update(&self.input);
+        self.step(1);
+    }
+
     /// Copies what the renderer needs into `out`, reusing its buffers.
     pub fn extract(&self, aspect: f32, out: &mut ExtractedFrame) {
         extract_frame(&self.game, aspect, out);
@@ -155,6 +162,27 @@ pub fn scene_hash(scene: &str, steps: u32) -> Result<String, String> {
     let mut app = App::new(scene, LoopConfig::default()).map_err(|e| e.to_string())?;
     app.step(steps);
     Ok(format!("{:016x}", app.game().state_hash()))
+}
+
+/// Plays `replay` in `scene` (a built-in name or a file), at most `limit` steps, calling
+/// `each` after every step; returns the app at the end (its state hash is the replay's result).
+pub fn run_replay(
+    scene: &str,
+    replay: &crate::game::Replay,
+    limit: Option<u64>,
+    mut each: impl FnMut(u64, &Game),
+) -> Result<App, String> {
+    let scene = crate::scene::load_scene(scene).map_err(|e| e.to_string())?;
+    let mut app = App::new(scene, LoopConfig::default()).map_err(|e| e.to_string())?;
+    let limit = limit.unwrap_or(u64::MAX);
+    for input in replay.per_step() {
+        if app.steps() >= limit {
+            break;
+        }
+        app.step_with(&input);
+        each(app.steps(), &app.game);
+    }
+    Ok(app)
 }
 
 #[cfg(test)]

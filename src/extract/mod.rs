@@ -20,11 +20,21 @@ pub enum MeshKind {
     Sphere,
     /// Unit square in x-z, half extent 1, facing +Y.
     Plane,
+    /// Capsule of radius 1 along Y, its core `CAPSULE_CORE` long on each side of the centre.
+    Capsule,
 }
+
+/// Half length of the unit capsule's core: the default player's proportions (0.5 m / 0.3 m).
+pub const CAPSULE_CORE: f32 = 5.0 / 3.0;
 
 impl MeshKind {
     /// Every kind, in draw order.
-    pub const ALL: [MeshKind; 3] = [MeshKind::Plane, MeshKind::Cube, MeshKind::Sphere];
+    pub const ALL: [MeshKind; 4] = [
+        MeshKind::Plane,
+        MeshKind::Cube,
+        MeshKind::Sphere,
+        MeshKind::Capsule,
+    ];
 }
 
 /// One drawn object.
@@ -253,7 +263,40 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
             casts_shadow: desc.casts_shadow,
         });
     }
+    extract_player(game, out);
     extract_deformables(game, out);
+}
+
+/// The player: a capsule with a nose that shows where it faces.
+fn extract_player(game: &Game, out: &mut ExtractedFrame) {
+    let Some(p) = &game.player else { return };
+    let rotation = Quat::from_rotation_y(p.yaw);
+    let half = p.half_height + p.radius;
+    out.instances.push(ExtractedInstance {
+        mesh: MeshKind::Capsule,
+        world_from_local: Mat4::from_scale_rotation_translation(
+            Vec3::new(p.radius, half / (CAPSULE_CORE + 1.0), p.radius),
+            rotation,
+            p.pos,
+        ),
+        albedo: srgb_to_linear(p.color()),
+        checker_tile: 0.0,
+        specular: 0.3,
+        casts_shadow: true,
+    });
+    let nose = 0.25 * p.radius;
+    out.instances.push(ExtractedInstance {
+        mesh: MeshKind::Sphere,
+        world_from_local: Mat4::from_scale_rotation_translation(
+            Vec3::splat(nose),
+            rotation,
+            p.pos + p.facing() * (p.radius + 0.4 * nose) + Vec3::Y * (0.6 * p.half_height),
+        ),
+        albedo: srgb_to_linear([0.95, 0.75, 0.6]),
+        checker_tile: 0.0,
+        specular: 0.3,
+        casts_shadow: true,
+    });
 }
 
 /// Copies the deforming bodies' positions (reusing `out`'s buffers).

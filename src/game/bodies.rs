@@ -112,9 +112,10 @@ fn cloth(world: &mut World, desc: &ClothSheetDesc) -> Result<Deformable, WorldEr
         u_axis: Vec3::from_array(desc.u_axis),
         v_axis: Vec3::from_array(desc.v_axis),
         particle_mass: 0.01,
-        stretch: SpringKindParams::new(200.0, 0.05),
-        shear: SpringKindParams::new(60.0, 0.05),
-        bend: SpringKindParams::new(4.0, 0.01),
+        // Scaled from the default 200 / 60 / 4 N/m (exactly, at the default).
+        stretch: SpringKindParams::new(desc.stiffness, 0.05),
+        shear: SpringKindParams::new(desc.stiffness / 200.0 * 60.0, 0.05),
+        bend: SpringKindParams::new(desc.stiffness / 200.0 * 4.0, 0.01),
         pinned: desc.pinned.iter().map(|p| (p[0], p[1])).collect(),
         tethers: desc.tethers,
         ..ClothDesc::default()

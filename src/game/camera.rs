@@ -1,5 +1,7 @@
-//! An orbit camera around a target point (the spring camera replaces it once there is a player).
+//! The view: an orbit camera around a fixed point (the test scenes) or the spring camera that
+//! follows the player, and the projection both share.
 
+use super::spring_camera::SpringCamera;
 use super::InputState;
 use crate::scene::CameraDesc;
 use glam::{Mat4, Vec3};
@@ -47,8 +49,8 @@ impl OrbitCamera {
     /// Turns and zooms by one frame's input, within limits.
     pub fn apply(&mut self, input: &InputState) {
         let input = input.sanitized();
-        self.yaw += input.orbit.x;
-        self.pitch = (self.pitch + input.orbit.y).clamp(MIN_PITCH, MAX_PITCH);
+        self.yaw += input.look.x;
+        self.pitch = (self.pitch + input.look.y).clamp(MIN_PITCH, MAX_PITCH);
         self.distance = (self.distance * 0.9f32.powf(input.zoom)).clamp(MIN_DISTANCE, MAX_DISTANCE);
     }
 
@@ -69,13 +71,65 @@ impl OrbitCamera {
     /// infinity (extruded shadow volumes, w = 0) land just inside the far plane rather than on
     /// it, where clipping would cut holes in the volumes (Lengyel's tweaked infinite projection).
     pub fn clip_from_view(&self, aspect: f32) -> Mat4 {
-        let mut m = glam::camera::rh::proj::directx::perspective_infinite(
-            self.fov_y,
-            aspect.max(1e-3),
-            self.near,
-        );
-        m.z_axis.z *= 1.0 - INFINITY_EPSILON;
-        m
+        projection(self.fov_y, self.near, aspect)
+    }
+}
+
+fn projection(fov_y: f32, near: f32, aspect: f32) -> Mat4 {
+    let mut m =
+        glam::camera::rh::proj::directx::perspective_infinite(fov_y, aspect.max(1e-3), near);
+    m.z_axis.z *= 1.0 - INFINITY_EPSILON;
+    m
+}
+
+/// The scene's camera: an orbit camera or the spring camera.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CameraRig {
+    /// Orbits a fixed target.
+    Orbit(OrbitCamera),
+    /// Follows the player on a spring.
+    Spring(SpringCamera),
+}
+
+impl CameraRig {
+    /// Mouse look and wheel, once per frame.
+    pub fn apply(&mut self, input: &InputState) {
+        match self {
+            Self::Orbit(c) => c.apply(input),
+            Self::Spring(c) => c.apply(input),
+        }
+    }
+
+    /// World-space eye position.
+    pub fn eye(&self) -> Vec3 {
+        match self {
+            Self::Orbit(c) => c.eye(),
+            Self::Spring(c) => c.pos,
+        }
+    }
+
+    /// The point looked at.
+    pub fn target(&self) -> Vec3 {
+        match self {
+            Self::Orbit(c) => c.target,
+            Self::Spring(c) => c.target,
+        }
+    }
+
+    /// View matrix.
+    pub fn view_from_world(&self) -> Mat4 {
+        match self {
+            Self::Orbit(c) => c.view_from_world(),
+            Self::Spring(c) => c.view_from_world(),
+        }
+    }
+
+    /// Projection (see [`OrbitCamera::clip_from_view`]).
+    pub fn clip_from_view(&self, aspect: f32) -> Mat4 {
+        match self {
+            Self::Orbit(c) => c.clip_from_view(aspect),
+            Self::Spring(c) => projection(c.fov_y, c.near, aspect),
+        }
     }
 }
 
@@ -90,6 +144,8 @@ mod tests {
             target: [0.5, 1.0, 0.0],
             fov_y_degrees: 50.0,
             near: 0.1,
+            mode: None,
+            spring: Default::default(),
         };
         let cam = OrbitCamera::from_desc(&desc);
         assert!(cam.eye().distance(Vec3::from_array(desc.eye)) < 1e-5);
@@ -102,17 +158,21 @@ mod tests {
             target: [0.0; 3],
             fov_y_degrees: 50.0,
             near: 0.1,
+            mode: None,
+            spring: Default::default(),
         };
         let mut cam = OrbitCamera::from_desc(&desc);
         let before = cam;
         cam.apply(&InputState {
-            orbit: glam::Vec2::new(f32::NAN, f32::INFINITY),
+            look: glam::Vec2::new(f32::NAN, f32::INFINITY),
             zoom: f32::NAN,
+            ..InputState::default()
         });
         assert_eq!(cam, before);
         cam.apply(&InputState {
-            orbit: glam::Vec2::new(0.0, 10.0),
+            look: glam::Vec2::new(0.0, 10.0),
             zoom: 1000.0,
+            ..InputState::default()
         });
         assert_eq!(cam.pitch, MAX_PITCH);
         assert_eq!(cam.distance, MIN_DISTANCE);

@@ -6,16 +6,25 @@ mod camera;
 pub mod dropper;
 mod input;
 mod level;
+mod player;
+mod replay;
+mod spring_camera;
+mod surface;
 
 pub use balls::Ball;
 pub use bodies::{add_jelly, BodyError, Deformable};
-pub use camera::OrbitCamera;
+pub use camera::{CameraRig, OrbitCamera};
 pub use input::InputState;
 pub use level::{box_collider, world_config};
+pub use player::Player;
+pub use replay::{Replay, ReplayError, TraceRow};
+pub use spring_camera::SpringCamera;
+pub use surface::nearest_surface;
 
 use crate::physics::world::{World, WorldError};
 use crate::physics::{hash_vec3s, HASH_SEED};
-use crate::scene::{SceneDesc, TerrainGrid};
+use crate::scene::{CameraMode, SceneDesc, TerrainGrid};
+use glam::{Vec2, Vec3};
 use std::sync::Arc;
 
 /// Everything that changes while a scene runs.
@@ -32,7 +41,11 @@ pub struct Game {
     /// Height samples of the terrain, when the scene has one (shared with the renderer).
     pub terrain: Option<Arc<TerrainGrid>>,
     /// The view.
-    pub camera: OrbitCamera,
+    pub camera: CameraRig,
+    /// The player, when the scene has one.
+    pub player: Option<Player>,
+    /// Controls held this frame (every step of the frame uses them).
+    held: InputState,
     /// Jelly cubes the dropper has added.
     dropped: u32,
 }
@@ -43,7 +56,28 @@ impl Game {
         let (mut world, terrain) = level::build_level(&scene)?;
         let bodies = bodies::add_bodies(&mut world, &scene)?;
         let balls = balls::add_balls(&mut world, &scene)?;
-        let camera = OrbitCamera::from_desc(&scene.camera);
+        let player = match &scene.player {
+            Some(desc) => Some(Player::new(&mut world, desc).map_err(|error| BodyError {
+                body: "player".into(),
+                error,
+            })?),
+            None => None,
+        };
+        let cam = &scene.camera;
+        let mode = cam.mode.unwrap_or(match player {
+            Some(_) => CameraMode::Spring,
+            None => CameraMode::Orbit,
+        });
+        let camera = match (&player, mode) {
+            (Some(p), CameraMode::Spring) => CameraRig::Spring(SpringCamera::new(
+                &cam.spring,
+                p.feet() + Vec3::Y * (p.height() * cam.spring.head),
+                p.facing(),
+                cam.fov_y_degrees.to_radians(),
+                cam.near,
+            )),
+            _ => CameraRig::Orbit(OrbitCamera::from_desc(cam)),
+        };
         let initial = scene.dropper.as_ref().map_or(0, |d| d.initial);
         let mut game = Self {
             scene,
@@ -52,6 +86,8 @@ impl Game {
             bodies,
             terrain: terrain.map(Arc::new),
             camera,
+            player,
+            held: InputState::default(),
             dropped: 0,
         };
         game.drop_count(initial).map_err(|error| BodyError {
@@ -61,17 +97,54 @@ impl Game {
         Ok(game)
     }
 
-    /// Applies one frame's input (camera controls); called once per frame, not per step.
+    /// Applies one frame's input: the camera turns and zooms now; the held controls drive the
+    /// player in every step until the next frame.
     pub fn update(&mut self, input: &InputState) {
-        self.camera.apply(input);
+        let input = input.sanitized();
+        self.camera.apply(&input);
+        self.held = input.held();
     }
 
-    /// Advances the simulation by one fixed step.
+    /// Advances the simulation by one fixed step: the player moves, the world steps, the player
+    /// feels the bodies it pushed, the spring camera follows.
     pub fn step(&mut self, dt: f32) {
+        if let Some(p) = &mut self.player {
+            let look = self.camera.target() - self.camera.eye();
+            p.control(&self.held, Vec2::new(look.x, look.z), &mut self.world, dt);
+        }
         if let Err(e) = self.world.step(dt) {
             // Only an absurd step fails (the clock never makes one); keep running, never crash.
             log::error!("physics step failed: {e}");
         }
+        if let Some(p) = &mut self.player {
+            p.react(&self.world, dt);
+            if let CameraRig::Spring(c) = &mut self.camera {
+                let head = p.feet() + Vec3::Y * (p.height() * c.desc.head);
+                c.step(head, p.motion, &self.world, &self.bodies, dt);
+            }
+        }
+    }
+
+    /// The player's head: the point the spring camera looks at.
+    pub fn player_head(&self) -> Option<Vec3> {
+        let p = self.player.as_ref()?;
+        Some(p.feet() + Vec3::Y * (p.height() * self.scene.camera.spring.head))
+    }
+
+    /// What a replay's trace records after a step.
+    pub fn trace_row(&self) -> Option<TraceRow> {
+        let p = self.player.as_ref()?;
+        let eye = self.camera.eye();
+        let head = self.player_head()?;
+        let clearance = nearest_surface(&self.world, &self.bodies, eye, 1e3).map_or(1e3, |h| h.0);
+        Some(TraceRow {
+            position: p.pos,
+            velocity: p.motion,
+            on_ground: p.on_ground,
+            eye,
+            clearance,
+            sees_player: self.world.cast_statics(eye, head).is_none(),
+        })
     }
 
     /// Drops the scene's `dropper.count` more jelly cubes over its area, the first layer 0.6 m
@@ -138,6 +211,12 @@ impl Game {
             if let Ok((p, v)) = self.world.position_velocity(ball.handle) {
                 h = hash_vec3s(h, [&p, &v]);
             }
+        }
+        if let Some(p) = &self.player {
+            h = hash_vec3s(h, [&p.pos, &p.vel]);
+        }
+        if let CameraRig::Spring(c) = &self.camera {
+            h = hash_vec3s(h, [&c.pos, &c.vel]);
         }
         h
     }

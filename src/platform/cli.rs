@@ -23,7 +23,10 @@ const USAGE: &str = "usage:
       one native case of the Bullet side-by-side bench as JSON (`cargo xtask peers` runs them all)
   wobble pile [--cubes N] [--seconds S] [--every E]
       the game's jelly cubes dropped into a walled pen: contacts, cost and penetration every E s
-      (defaults 200 cubes, 3 s, 0.25 s; 200 cubes cost about 0.1 s of CPU per simulated step)";
+      (defaults 200 cubes, 3 s, 0.25 s; 200 cubes cost about 0.1 s of CPU per simulated step)
+  wobble replay --input FILE.json [--scene NAME|FILE.json] [--steps N] [--trace OUT.csv]
+      play recorded input in the game; prints the state hash (the page's wobble.replay(url)
+      prints the same), the camera's minimum clearance and the physics ms per step";
 
 /// Runs the command line; returns the exit code.
 pub fn main() -> i32 {
@@ -39,6 +42,7 @@ pub fn main() -> i32 {
             &Flags::parse(&args[2.min(args.len())..]),
         ),
         Some("pile") => pile(&Flags::parse(&args[1..])),
+        Some("replay") => replay(&Flags::parse(&args[1..])),
         Some("help" | "--help" | "-h") => {
             println!("{USAGE}");
             Ok(())
@@ -171,6 +175,23 @@ fn lab(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
     };
     let report = crate::lab::run(&options).map_err(|e| e.to_string())?;
     println!("{report}");
+    Ok(())
+}
+
+fn replay(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
+    let flags = flags.as_ref().map_err(Clone::clone)?;
+    let s = super::replay_native::run(
+        flags.get("scene"),
+        flags.require("input")?,
+        flags.number("steps")?,
+        flags.get("trace"),
+    )?;
+    println!("{}", s.hash);
+    eprintln!(
+        "{} steps; camera clearance min {:.3} m; player hidden at most {} steps in a row; \
+         {:.3} ms per step",
+        s.steps, s.min_clearance, s.longest_hidden, s.ms_per_step
+    );
     Ok(())
 }
 

@@ -12,6 +12,8 @@ pub mod headless;
 mod peers_native;
 #[cfg(not(target_arch = "wasm32"))]
 mod pile_native;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod replay_native;
 #[cfg(target_arch = "wasm32")]
 mod web;
 #[cfg(target_arch = "wasm32")]

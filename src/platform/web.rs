@@ -43,6 +43,21 @@ pub fn scene_hash(scene: &str, steps: u32) -> Result<String, JsError> {
     crate::app::scene_hash(scene, steps).map_err(|e| JsError::new(&e))
 }
 
+/// Plays a replay file's text (`source` names it in errors) in its scene, headless, and returns
+/// the game's state hash as hex: equal to `wobble replay --input FILE` natively.
+#[wasm_bindgen(js_name = replayHash)]
+pub fn replay_hash(text: &str, source: &str) -> Result<String, JsError> {
+    let replay =
+        crate::game::Replay::parse(source, text).map_err(|e| JsError::new(&e.to_string()))?;
+    let scene = replay
+        .scene
+        .clone()
+        .ok_or_else(|| JsError::new(&format!("{source}: names no scene")))?;
+    let app =
+        crate::app::run_replay(&scene, &replay, None, |_, _| {}).map_err(|e| JsError::new(&e))?;
+    Ok(format!("{:016x}", app.game().state_hash()))
+}
+
 /// Starts `scene` (a built-in name) in `canvas`. `step_limit` (from the page's `?steps=N`)
 /// stops the simulation after that many fixed steps, so tests see a known frame.
 #[wasm_bindgen(js_name = startWobble)]
@@ -124,9 +139,18 @@ impl Wobble {
         }
     }
 
-    /// Camera orbit by a pointer drag, radians.
-    pub fn orbit(&mut self, yaw: f32, pitch: f32) {
-        self.input.orbit += glam::Vec2::new(yaw, pitch);
+    /// Look by a pointer drag or mouse move, radians (yaw to the left, pitch upward): orbits
+    /// the orbit camera, turns the spring camera about the player.
+    pub fn look(&mut self, yaw: f32, pitch: f32) {
+        self.input.look += glam::Vec2::new(yaw, pitch);
+    }
+
+    /// The held controls, kept until changed: the movement stick (x right, y forward, each in
+    /// -1..=1), run and jump.
+    #[wasm_bindgen(js_name = setControls)]
+    pub fn set_controls(&mut self, move_x: f32, move_y: f32, run: bool, jump: bool) {
+        self.input.movement = glam::Vec2::new(move_x, move_y);
+        (self.input.run, self.input.jump) = (run, jump);
     }
 
     /// Switches shadows between `volumes` (stencil shadow volumes) and `maps` (shadow maps).
@@ -162,7 +186,7 @@ impl Wobble {
                 per_step
             };
         }
-        self.input = InputState::default();
+        self.input = self.input.held();
         let (width, height) = (self.config.width, self.config.height);
         if width == 0 || height == 0 {
             return;
@@ -227,6 +251,22 @@ impl Wobble {
         set("dropper", (drop_count > 0).into()).map_err(js_err)?;
         set("dropCount", drop_count.into()).map_err(js_err)?;
         set("dropped", game.dropped().into()).map_err(js_err)?;
+        if let Some(p) = &game.player {
+            let player = js_sys::Object::new();
+            let put =
+                |key: &str, value: JsValue| js_sys::Reflect::set(&player, &key.into(), &value);
+            put("x", p.pos.x.into()).map_err(js_err)?;
+            put("y", p.pos.y.into()).map_err(js_err)?;
+            put("z", p.pos.z.into()).map_err(js_err)?;
+            put("onGround", p.on_ground.into()).map_err(js_err)?;
+            set("player", player.into()).map_err(js_err)?;
+        }
+        let eye = game.camera.eye();
+        set(
+            "eye",
+            js_sys::Array::of3(&eye.x.into(), &eye.y.into(), &eye.z.into()).into(),
+        )
+        .map_err(js_err)?;
         Ok(stats.into())
     }
 }

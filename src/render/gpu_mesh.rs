@@ -2,13 +2,13 @@
 
 use super::mesh::{GpuVertex, MeshData};
 use super::shadow_volume::{ShadowVolumeMesh, Sidedness};
-use crate::extract::{ExtractedInstance, MeshKind};
+use crate::extract::{ExtractedInstance, MeshKind, CAPSULE_CORE};
 use glam::Vec3;
 use std::ops::Range;
 use wgpu::util::DeviceExt;
 
 /// How many built-in meshes there are.
-pub const MESH_SLOTS: usize = 3;
+pub const MESH_SLOTS: usize = 4;
 
 /// Subdivisions of the icosphere: 1280 triangles, smooth at game sizes.
 const SPHERE_LEVELS: u32 = 3;
@@ -56,6 +56,7 @@ impl GpuMeshes {
             MeshKind::Plane => 0,
             MeshKind::Cube => 1,
             MeshKind::Sphere => 2,
+            MeshKind::Capsule => 3,
         }
     }
 
@@ -72,6 +73,7 @@ impl GpuMeshes {
             MeshKind::Cube => 3.0f32.sqrt(),
             MeshKind::Sphere => 1.0,
             MeshKind::Plane => 2.0f32.sqrt(),
+            MeshKind::Capsule => CAPSULE_CORE + 1.0,
         };
         (m.w_axis.truncate(), scale * local_radius)
     }
@@ -82,6 +84,7 @@ impl GpuMeshes {
             MeshData::plane(),
             MeshData::cube(),
             MeshData::icosphere(SPHERE_LEVELS),
+            MeshData::capsule(SPHERE_LEVELS, CAPSULE_CORE),
         ];
         let mut surfaces = MeshData::default();
         let mut volumes = MeshData::default();

@@ -65,6 +65,19 @@ impl MeshData {
         mesh
     }
 
+    /// A capsule of radius 1 along Y: the icosphere's halves moved `core` up and down (the
+    /// triangles across the equator become its side). Closed, like the sphere.
+    pub fn capsule(levels: u32, core: f32) -> Self {
+        let shape = crate::scene::shapes::icosphere(levels);
+        let mut mesh = Self::default();
+        for p in shape.positions {
+            let shift = if p.y >= 0.0 { core } else { -core };
+            mesh.push_vertex(p + Vec3::Y * shift, p);
+        }
+        mesh.indices = shape.indices;
+        mesh
+    }
+
     /// A square of half extent 1 in the x-z plane, facing +Y.
     pub fn plane() -> Self {
         let mut mesh = Self::default();
@@ -99,6 +112,7 @@ mod tests {
     fn builtin_meshes_wind_outward() {
         assert_outward(&MeshData::cube());
         assert_outward(&MeshData::icosphere(2));
+        assert_outward(&MeshData::capsule(2, 1.5));
         assert_outward(&MeshData::plane());
     }
 

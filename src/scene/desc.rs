@@ -1,5 +1,6 @@
 //! The scene file format. Every field is plain data; `load` validates it.
 
+use super::play::{CameraMode, PlayerDesc, SpringDesc};
 use serde::Deserialize;
 
 /// A whole scene: what the page and the screenshot tool build a world from.
@@ -37,6 +38,9 @@ pub struct SceneDesc {
     /// Where the page's "drop jellies" button (key J) drops more jelly cubes, if anywhere.
     #[serde(default)]
     pub dropper: Option<DropperDesc>,
+    /// The player, if the scene can be played.
+    #[serde(default)]
+    pub player: Option<PlayerDesc>,
 }
 
 /// A square area over which more of the game's 0.5 m jelly cubes are dropped in layers, on
@@ -115,6 +119,10 @@ fn default_jelly_stiffness() -> f32 {
     400.0
 }
 
+fn default_cloth_stiffness() -> f32 {
+    200.0
+}
+
 /// A rectangular cloth: a grid of particles `spacing` apart along two axes from `origin`.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -137,6 +145,10 @@ pub struct ClothSheetDesc {
     /// meant to stretch and drape).
     #[serde(default)]
     pub tethers: bool,
+    /// Stretch spring constant, N/m (shear springs get 0.3 of it, bend 0.02 of it): the default drapes;
+    /// a trampoline wants thousands.
+    #[serde(default = "default_cloth_stiffness")]
+    pub stiffness: f32,
     /// sRGB colour.
     pub color: [f32; 3],
     /// How normals are computed (smooth uses the grid directly).
@@ -157,6 +169,12 @@ pub struct CameraDesc {
     /// Near plane distance, metres (the far plane is at infinity).
     #[serde(default = "default_near")]
     pub near: f32,
+    /// `orbit` or `spring`; when absent, `spring` if the scene has a player, else `orbit`.
+    #[serde(default)]
+    pub mode: Option<CameraMode>,
+    /// The spring camera's parameters.
+    #[serde(default)]
+    pub spring: SpringDesc,
 }
 
 fn default_near() -> f32 {

@@ -40,6 +40,66 @@ pub fn parse_scene(source_name: &str, text: &str) -> Result<SceneDesc, SceneErro
     Ok(scene)
 }
 
+impl Validator<'_> {
+    fn within(
+        &self,
+        field: &str,
+        value: f32,
+        range: std::ops::RangeInclusive<f32>,
+    ) -> Result<(), SceneError> {
+        match range.contains(&value) {
+            true => Ok(()),
+            false => Err(self.fail(
+                field.to_owned(),
+                &format!("must be within {}..={}", range.start(), range.end()),
+            )),
+        }
+    }
+
+    /// The player and the spring camera.
+    fn play(&self) -> Result<(), SceneError> {
+        let s = self.scene;
+        let c = &s.camera.spring;
+        self.within("camera.spring.length", c.length, 0.5..=50.0)?;
+        self.within("camera.spring.stiffness", c.stiffness, 0.01..=1e5)?;
+        self.within("camera.spring.damping", c.damping, 0.0..=1e5)?;
+        self.within("camera.spring.mass", c.mass, 0.01..=1e4)?;
+        self.within("camera.spring.gravity", c.gravity, 0.0..=1.0)?;
+        self.within("camera.spring.friction", c.friction, 0.0..=10.0)?;
+        self.within("camera.spring.radius", c.radius, 0.01..=2.0)?;
+        self.within("camera.spring.pitch_degrees", c.pitch_degrees, -60.0..=85.0)?;
+        self.within("camera.spring.head", c.head, 0.0..=2.0)?;
+        let Some(p) = &s.player else {
+            if s.camera.mode == Some(super::CameraMode::Spring) {
+                return Err(self.fail(
+                    "camera.mode".into(),
+                    "is `spring`, which follows the player, but the scene has no `player`",
+                ));
+            }
+            return Ok(());
+        };
+        self.finite("player.spawn", &p.spawn)?;
+        self.finite("player.yaw_degrees", &[p.yaw_degrees])?;
+        self.within("player.radius", p.radius, 0.05..=5.0)?;
+        if !(p.height.is_finite() && p.height > 2.0 * p.radius && p.height <= 20.0) {
+            return Err(self.fail(
+                "player.height".into(),
+                "must be more than twice player.radius and at most 20",
+            ));
+        }
+        self.within("player.mass", p.mass, 0.1..=1e5)?;
+        self.within("player.walk_speed", p.walk_speed, 0.0..=50.0)?;
+        self.within("player.run_speed", p.run_speed, 0.0..=50.0)?;
+        self.within("player.jump_speed", p.jump_speed, 0.0..=50.0)?;
+        self.within(
+            "player.slope_limit_degrees",
+            p.slope_limit_degrees,
+            0.0..=89.0,
+        )?;
+        self.colour("player.color", &p.color)
+    }
+}
+
 struct Validator<'a> {
     source_name: &'a str,
     scene: &'a SceneDesc,
@@ -98,6 +158,7 @@ impl Validator<'_> {
         if !(1.0..=170.0).contains(&cam.fov_y_degrees) {
             return Err(self.fail("camera.fov_y_degrees".into(), "must be within 1..=170"));
         }
+        self.play()?;
         self.nonzero_direction("sun.direction", &s.sun.direction)?;
         self.colour("sun.color", &s.sun.color)?;
         self.finite("sun.intensity", &[s.sun.intensity])?;
@@ -182,6 +243,7 @@ impl Validator<'_> {
                     "must lie inside the resolution",
                 ));
             }
+            self.within(&format!("cloths[{i}].stiffness"), c.stiffness, 0.1..=1e6)?;
             self.colour(&format!("cloths[{i}].color"), &c.color)?;
         }
         if let Some(d) = &s.dropper {

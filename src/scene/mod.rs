@@ -4,6 +4,7 @@ mod builtin;
 mod desc;
 mod error;
 mod load;
+mod play;
 pub mod shapes;
 mod terrain;
 
@@ -14,4 +15,5 @@ pub use desc::{
 };
 pub use error::SceneError;
 pub use load::{load_scene, parse_scene};
+pub use play::{CameraMode, PlayerDesc, SpringDesc};
 pub use terrain::{hill_height, terrain_grid, TerrainGrid};

@@ -156,3 +156,39 @@ test('the pile scene drops more jellies from its button and from J, and counts t
     await browser.close();
   }
 });
+
+test('held keys walk the player in the level', async () => {
+  const browser = await openBrowser({ width: 480, height: 270 });
+  try {
+    await browser.page.goto(`${BASE_URL}?scene=level`);
+    const first = await waitForStats(browser.page, (s) => s.frame >= 3 && s.player?.onGround);
+    assert.equal(first.error, undefined, `page error: ${first.error}`);
+    await browser.page.keyboard.down('KeyW');
+    await browser.page.waitForTimeout(1500);
+    await browser.page.keyboard.up('KeyW');
+    const moved = await browser.page.evaluate(() => window.wobble.stats().player);
+    // The camera starts behind the player, looking along -z: W walks it that way.
+    const dz = moved.z - first.player.z;
+    console.log(`W held 1.5 s: the player moved ${dz.toFixed(2)} m along z (${first.steps} steps in)`);
+    assert.ok(dz < -0.5, `the player moved only ${dz} m`);
+    assert.deepEqual(browser.consoleErrors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('a replay played in the page gives the native state hash', async () => {
+  const browser = await openBrowser();
+  try {
+    await browser.page.goto(`${BASE_URL}?scene=basic`);
+    await waitForStats(browser.page, (s) => s.frame >= 1);
+    const file = 'tests/replays/jump-onto-jelly.json';
+    const wasm = await browser.page.evaluate((url) => window.wobble.replay(url), file);
+    const native = execFileSync(BIN, ['replay', '--input', file], { encoding: 'utf8' }).trim();
+    console.log(`replay ${file}: wasm ${wasm}, native ${native}`);
+    assert.match(native, /^[0-9a-f]{16}$/);
+    assert.equal(wasm, native);
+  } finally {
+    await browser.close();
+  }
+});

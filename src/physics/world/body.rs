@@ -55,6 +55,9 @@ pub(crate) struct Capsule {
     pub start: Vec3,
     pub half_height: f32,
     pub radius: f32,
+    /// Impulse the contacts gave the capsule in this step (N s): what the bodies it pushed
+    /// pushed back with. The world never applies it; the game does, to feel heavy bodies.
+    pub received: Vec3,
 }
 
 impl Capsule {

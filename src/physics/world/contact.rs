@@ -226,7 +226,14 @@ fn apply(bodies: &mut [Body], side: Side, k: Vec3, shift: bool) {
         Side::Particle(b, i) => (b, [i, 0, 0], [1.0, 0.0, 0.0], 1),
         Side::Triangle(b, t, w) => (b, t, w, 3),
         Side::Ball(b) => (b, [0; 3], [1.0, 0.0, 0.0], 0),
-        Side::Static(_) | Side::Capsule(_) => return,
+        Side::Capsule(b) => {
+            // Kinematic: it does not move, but it keeps the reaction for the game.
+            if let (Shape::Capsule(c), false) = (&mut bodies[b as usize].shape, shift) {
+                c.received += k;
+            }
+            return;
+        }
+        Side::Static(_) => return,
     };
     let body = &mut bodies[b as usize];
     if body.asleep {

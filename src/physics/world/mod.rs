@@ -246,6 +246,7 @@ impl World {
             start: d.position,
             half_height: d.half_height,
             radius: d.radius,
+            received: Vec3::ZERO,
         };
         self.insert(Shape::Capsule(cap), d.material)
     }
@@ -376,6 +377,46 @@ impl World {
                 expected: "the capsule",
             }),
         }
+    }
+
+    /// The impulse (N s) the bodies the capsule pushed gave it back during the last step: the
+    /// capsule is kinematic, so the game applies this to its player to feel their weight.
+    pub fn capsule_impulse(&self, h: BodyHandle) -> Result<Vec3, WorldError> {
+        match &self.body(h)?.shape {
+            Shape::Capsule(c) => Ok(c.received),
+            _ => Err(WorldError::WrongBodyKind {
+                expected: "the capsule",
+            }),
+        }
+    }
+
+    /// Calls `f` with the nearest surface point of every static collider that `p` is within
+    /// `reach` of (or inside): a character or camera pushes itself out of all of them.
+    pub fn static_hits(&self, p: Vec3, reach: f32, mut f: impl FnMut(SurfaceHit)) {
+        for s in self.statics.iter().filter(|s| s.may_touch(p, reach)) {
+            if let Some(hit) = s.nearest(p, reach) {
+                f(hit);
+            }
+        }
+    }
+
+    /// Where the segment `from..to` first enters a static collider through its surface: the
+    /// fraction along the segment and the outward normal there (planes included).
+    pub fn cast_statics(&self, from: Vec3, to: Vec3) -> Option<(f32, Vec3)> {
+        let mut best: Option<(f32, Vec3)> = None;
+        for s in &self.statics {
+            let hit = match &s.shape {
+                Static::Plane { normal, offset } => {
+                    let (d0, d1) = (normal.dot(from) - offset, normal.dot(to) - offset);
+                    (d0 >= 0.0 && d1 < 0.0).then(|| (d0 / (d0 - d1), *normal))
+                }
+                _ => s.entry(from, to).map(|e| (e.t, e.normal)),
+            };
+            if let Some(h) = hit.filter(|h| best.is_none_or(|b| h.0 < b.0)) {
+                best = Some(h);
+            }
+        }
+        best
     }
 
     /// Changes a body's material (wakes it).

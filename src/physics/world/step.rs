@@ -50,7 +50,10 @@ impl World {
             substeps,
             ..StepStats::default()
         };
-        for b in &self.bodies {
+        for b in &mut self.bodies {
+            if let Shape::Capsule(c) = &mut b.shape {
+                c.received = Vec3::ZERO;
+            }
             if b.asleep {
                 self.stats.bodies_asleep += 1;
             } else {
@@ -173,7 +176,9 @@ impl World {
                     let towards = (other.centre - centre).normalize_or_zero();
                     let v = *bulk.get_or_insert_with(|| self.bodies[i as usize].bulk_velocity());
                     let approach = v.dot(towards);
-                    if approach <= wake {
+                    // The player's capsule wakes what it touches: a sleeper cannot carry it.
+                    let player = matches!(self.bodies[i as usize].shape, Shape::Capsule(_));
+                    if approach <= wake && !player {
                         self.pairs.push((i.min(j), i.max(j)));
                         continue;
                     }
