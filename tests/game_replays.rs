@@ -133,6 +133,12 @@ fn the_player_jumps_onto_a_jelly_and_squashes_it() {
     assert!(last.on_ground, "not standing");
     assert!(feet.y > 0.4, "feet at {} m: not on the jelly", feet.y);
     assert!(rest_top - end_top > 0.05, "the jelly did not squash");
+    // The feet rest on the surface (its skin), not sunk between the particles.
+    assert!(
+        end_top - feet.y < 0.12,
+        "feet {} m under the top",
+        end_top - feet.y
+    );
 }
 
 #[test]

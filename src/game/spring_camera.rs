@@ -227,7 +227,11 @@ mod tests {
         );
         let d = cam.pos - head;
         let pitch = (d.y / d.length()).asin().to_degrees();
-        assert!((d.length() - desc.length).abs() < 0.01, "rests at {}", d.length());
+        assert!(
+            (d.length() - desc.length).abs() < 0.01,
+            "rests at {}",
+            d.length()
+        );
         assert!((pitch - desc.pitch_degrees).abs() < 0.5, "pitch {pitch}");
         assert!(d.z > 0.0, "not behind");
         // Lag while walking at 3 m/s, and no wild overshoot after the stop.

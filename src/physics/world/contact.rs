@@ -37,8 +37,8 @@ pub(crate) struct Contact {
     pub impulse: f32,
 }
 
-/// Position and radius of side `a`.
-fn point_of(bodies: &[Body], side: Side, predicted: bool) -> Option<(Vec3, f32)> {
+/// Position and radius of side `a` (for the capsule, its lower end: its feet against a surface).
+pub(crate) fn point_of(bodies: &[Body], side: Side, predicted: bool) -> Option<(Vec3, f32)> {
     match side {
         Side::Particle(b, i) => match &bodies[b as usize].shape {
             Shape::Deformable(d) => {
@@ -53,6 +53,13 @@ fn point_of(bodies: &[Body], side: Side, predicted: bool) -> Option<(Vec3, f32)>
         },
         Side::Ball(b) => match &bodies[b as usize].shape {
             Shape::Ball(s) => Some((if predicted { s.pred } else { s.pos }, s.radius)),
+            _ => None,
+        },
+        Side::Capsule(b) => match &bodies[b as usize].shape {
+            Shape::Capsule(c) => {
+                let (feet, _) = c.segment(if predicted { c.pred } else { c.pos });
+                Some((feet, c.radius))
+            }
             _ => None,
         },
         _ => None,

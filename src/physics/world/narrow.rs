@@ -4,7 +4,7 @@
 use glam::Vec3;
 
 use super::body::{Body, Deformable, Shape};
-use super::contact::{evaluate, start_velocity, Contact, Side};
+use super::contact::{evaluate, point_of, start_velocity, Contact, Side};
 use super::desc::{DeformableKind, StepStats};
 use super::geometry::closest_on_triangle;
 use super::statics::StaticCollider;
@@ -128,6 +128,24 @@ pub(crate) fn pair(
             let other = side_of(bj, j);
             for p in 0..d.mesh.particles.len() as u32 {
                 push(out, bodies, statics, Side::Particle(i, p), other, reach);
+            }
+            // The capsule's feet rest on a soft body's surface too: wider than the particle
+            // spacing, they would otherwise sink between the particles. (Not on cloth: its
+            // particles are close, and a kinematic foot through the thin sheet flips the normal.)
+            let soft = d.kind == DeformableKind::Soft;
+            if let (Side::Capsule(_), Some((feet, r)), true) =
+                (other, point_of(bodies, other, true), soft)
+            {
+                if let Some((_, tri)) = d.tree.nearest(&d.pred, feet, r + d.thickness + reach) {
+                    push(
+                        out,
+                        bodies,
+                        statics,
+                        other,
+                        Side::Triangle(i, tri, [0.0; 3]),
+                        reach,
+                    );
+                }
             }
         }
         (Shape::Ball(_) | Shape::Capsule(_), Shape::Deformable(_)) => {

@@ -1,0 +1,134 @@
+//! The player controller against the static world: walkable slopes are climbed and steeper ones
+//! block, static spheres and boxes stop it, it jumps onto a box and stands there. Each case is a
+//! small scene of its own, played through `Game` with held controls.
+
+use glam::{Vec2, Vec3};
+use wobble::game::{Game, InputState};
+use wobble::scene::parse_scene;
+
+const DT: f32 = 1.0 / 120.0;
+
+/// A flat square with a player at the origin facing -z (the spring camera behind it, so
+/// "forward" is -z), plus `extra` scene fields.
+fn game(extra: &str) -> Game {
+    let text = format!(
+        r#"{{ "name": "player-test",
+  "camera": {{ "eye": [0, 3, 6], "target": [0, 1, 0], "fov_y_degrees": 50 }},
+  "sun": {{ "direction": [-0.4, -1, -0.3], "color": [1, 1, 1], "intensity": 2 }},
+  "ambient": {{ "sky": [0.5, 0.6, 0.8], "ground": [0.3, 0.3, 0.3], "intensity": 0.5 }},
+  "world": {{ "gravity": [0, -9.81, 0], "fixed_dt": 0.008333333 }},
+  "player": {{ "spawn": [0, 0, 0] }},
+  {extra} }}"#
+    );
+    let scene = parse_scene("player-test.json", &text).expect("test scene parses");
+    Game::new(scene).expect("test scene builds")
+}
+
+/// Holds `input` for `steps` steps; returns the player's feet after each step.
+fn hold(game: &mut Game, input: InputState, steps: u32) -> Vec<Vec3> {
+    (0..steps)
+        .map(|_| {
+            game.update(&input);
+            game.step(DT);
+            game.player.as_ref().expect("player").feet()
+        })
+        .collect()
+}
+
+fn forward(run: bool) -> InputState {
+    InputState {
+        movement: Vec2::new(0.0, 1.0),
+        run,
+        ..InputState::default()
+    }
+}
+
+fn terrain(hill: &str) -> String {
+    format!(
+        r#""ground": {{ "half_size": 12, "color": [0.5, 0.6, 0.4], "tile": 1,
+             "terrain": {{ "resolution": 121, "hills": [ {hill} ] }} }}"#
+    )
+}
+
+#[test]
+fn a_walkable_hill_is_climbed_to_the_top() {
+    // Height 1 m over a 5 m radius: at most 17 degrees, under the 40 degree limit.
+    let mut g = game(&terrain(
+        r#"{ "centre": [0, -6], "radius": 5, "height": 1 }"#,
+    ));
+    hold(&mut g, InputState::default(), 60);
+    let feet = hold(&mut g, forward(false), 240);
+    let highest = feet.iter().map(|f| f.y).fold(f32::MIN, f32::max);
+    println!("gentle hill: feet reached {highest:.3} m of 1.0");
+    assert!(highest > 0.95, "reached only {highest} m");
+}
+
+#[test]
+fn a_slope_steeper_than_the_limit_blocks_the_player() {
+    // Height 3 m over a 3 m radius: its flank is steeper than 40 degrees from 2.6 m in (0.19 m up)
+    // to 0.65 m from the top.
+    let mut g = game(&terrain(
+        r#"{ "centre": [0, -4], "radius": 3, "height": 3 }"#,
+    ));
+    hold(&mut g, InputState::default(), 60);
+    let feet = hold(&mut g, forward(true), 360);
+    let highest = feet.iter().map(|f| f.y).fold(f32::MIN, f32::max);
+    let nearest = feet
+        .iter()
+        .map(|f| Vec2::new(f.x, f.z + 4.0).length())
+        .fold(f32::MAX, f32::min);
+    println!("steep hill: feet reached {highest:.3} m, came within {nearest:.3} m of its axis");
+    assert!(highest < 0.5, "climbed the steep flank to {highest} m");
+    assert!(nearest > 2.0, "got to {nearest} m from the top");
+}
+
+#[test]
+fn a_static_sphere_stops_the_player_outside_it() {
+    let mut g = game(
+        r#""ground": { "half_size": 12, "color": [0.5, 0.6, 0.4], "tile": 1 },
+           "spheres": [ { "centre": [0, 1, -3], "radius": 1, "color": [0.5, 0.5, 0.5] } ]"#,
+    );
+    hold(&mut g, InputState::default(), 30);
+    let mut worst = f32::MAX;
+    for _ in 0..240 {
+        hold(&mut g, forward(true), 1);
+        let p = g.player.as_ref().expect("player");
+        let centre = Vec3::new(0.0, 1.0, -3.0);
+        let core = (p.pos.y - p.half_height)..=(p.pos.y + p.half_height);
+        let nearest = Vec3::new(p.pos.x, centre.y.clamp(*core.start(), *core.end()), p.pos.z);
+        worst = worst.min(nearest.distance(centre) - 1.0 - p.radius);
+    }
+    println!("sphere: closest approach {worst:.4} m (negative is inside)");
+    assert!(
+        worst > -0.01,
+        "the capsule entered the sphere by {} m",
+        -worst
+    );
+}
+
+#[test]
+fn the_player_jumps_onto_a_box_and_stands_on_it() {
+    // A 0.8 m high crate 1.5 m ahead: walk, jump, stand.
+    let mut g = game(
+        r#""ground": { "half_size": 12, "color": [0.5, 0.6, 0.4], "tile": 1 },
+           "boxes": [ { "centre": [0, 0.4, -2.5], "half_extents": [0.6, 0.4, 0.6], "color": [0.7, 0.5, 0.3] } ]"#,
+    );
+    hold(&mut g, InputState::default(), 30);
+    hold(&mut g, forward(false), 20);
+    let jump = InputState {
+        jump: true,
+        ..forward(false)
+    };
+    hold(&mut g, jump, 40);
+    let feet = hold(&mut g, InputState::default(), 120);
+    let last = *feet.last().expect("steps");
+    let p = g.player.as_ref().expect("player");
+    println!("box: standing at {last:?}, on ground {}", p.on_ground);
+    assert!(
+        (last.y - 0.8).abs() < 0.02,
+        "feet at {} m, not on the 0.8 m top",
+        last.y
+    );
+    assert!(p.on_ground);
+    assert!(feet.iter().all(|f| f.y > 0.78), "sank into the box");
+}
