@@ -125,6 +125,14 @@ impl App {
         self.step(1);
     }
 
+    /// Starts the scene again from its description (R in the page): same bodies, same player,
+    /// the step count back to 0.
+    pub fn reset(&mut self) -> Result<(), BodyError> {
+        self.game = Game::new(self.game.scene.clone())?;
+        self.steps = 0;
+        Ok(())
+    }
+
     /// Copies what the renderer needs into `out`, reusing its buffers.
     pub fn extract(&self, aspect: f32, out: &mut ExtractedFrame) {
         extract_frame(&self.game, aspect, out);

@@ -132,3 +132,92 @@ fn the_player_jumps_onto_a_box_and_stands_on_it() {
     assert!(p.on_ground);
     assert!(feet.iter().all(|f| f.y > 0.78), "sank into the box");
 }
+
+#[test]
+fn the_cursor_grabs_a_jelly_and_drags_it_and_f_throws_a_ball() {
+    use wobble::game::Pointer;
+    let mut g = Game::new(wobble::scene::load_scene("level").expect("level")).expect("builds");
+    hold(&mut g, InputState::default(), 60);
+    // The purple jelly by the spawn point: aim the cursor at its highest particle.
+    let jelly = g
+        .bodies
+        .iter()
+        .rposition(|b| b.centre.is_some())
+        .expect("jellies");
+    let top = |g: &Game, i: usize| {
+        g.world
+            .mesh(g.bodies[jelly].handle)
+            .expect("mesh")
+            .particles
+            .pos[i]
+    };
+    let mesh = g.world.mesh(g.bodies[jelly].handle).expect("mesh");
+    let (highest, _) = mesh
+        .particles
+        .pos
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.y.total_cmp(&b.1.y))
+        .expect("particles");
+    let aspect = 16.0 / 9.0;
+    let clip = g.camera.clip_from_view(aspect) * g.camera.view_from_world();
+    let p = clip * top(&g, highest).extend(1.0);
+    let ndc = Vec2::new(p.x / p.w, p.y / p.w);
+    let grab = |ndc: Vec2| InputState {
+        grab: true,
+        pointer: Some(Pointer { ndc, aspect }),
+        ..InputState::default()
+    };
+    hold(&mut g, grab(ndc), 1);
+    let held = g.grab.expect("the cursor over the jelly grabs it");
+    assert_eq!(held.body, jelly);
+    let start = top(&g, held.particle as usize);
+    hold(&mut g, grab(ndc + Vec2::new(0.0, 0.3)), 90);
+    let lifted = top(&g, held.particle as usize);
+    println!(
+        "grab: particle {} lifted {:.3} m",
+        held.particle,
+        lifted.y - start.y
+    );
+    assert!(
+        lifted.y - start.y > 0.3,
+        "dragged up only {} m",
+        lifted.y - start.y
+    );
+    hold(&mut g, InputState::default(), 1);
+    assert!(g.grab.is_none(), "released when the button is up");
+
+    let balls = g.balls.len();
+    let look = (g.camera.target() - g.camera.eye()).normalize();
+    hold(
+        &mut g,
+        InputState {
+            throw: true,
+            ..InputState::default()
+        },
+        1,
+    );
+    assert_eq!(g.balls.len(), balls + 1);
+    let ball = g.balls.last().expect("thrown ball").handle;
+    let (from, _) = g.world.position_velocity(ball).expect("ball");
+    hold(&mut g, InputState::default(), 20);
+    let (to, _) = g.world.position_velocity(ball).expect("ball");
+    let along = (to - from).dot(look);
+    println!("throw: the ball flew {along:.2} m along the look in 1/6 s");
+    assert!(
+        along > 1.5,
+        "the ball went {along} m where the camera looks"
+    );
+    // Throwing never grows the world without bound: the oldest ball is reused.
+    for _ in 0..2 * wobble::game::MAX_THROWN {
+        hold(
+            &mut g,
+            InputState {
+                throw: true,
+                ..InputState::default()
+            },
+            1,
+        );
+    }
+    assert_eq!(g.balls.len(), balls + wobble::game::MAX_THROWN);
+}

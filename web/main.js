@@ -33,10 +33,13 @@ export async function mount(canvas, { scene = 'basic', steps, shadows = 'volumes
     app.resize(canvas.width, canvas.height);
   }).observe(canvas);
 
-  attachControls(canvas, app);
+  const controls = attachControls(canvas, app);
 
+  let lastTick = null;
   const tick = (now) => {
     if (!running) return;
+    controls.pollGamepad(lastTick === null ? 0 : Math.min(0.1, (now - lastTick) / 1000));
+    lastTick = now;
     app.frame(now);
     if (firstFrameMs === null) firstFrameMs = performance.now();
     requestAnimationFrame(tick);
@@ -62,6 +65,10 @@ export async function mount(canvas, { scene = 'basic', steps, shadows = 'volumes
     /** Drops the scene's next batch of jelly cubes (scenes with a dropper, e.g. `pile`);
      *  returns how many were added. */
     dropJellies: () => app.dropJellies(),
+    /** Throws a ball where the camera looks (F). */
+    throwBall: () => app.throwBall(),
+    /** Starts the scene again (R). */
+    reset: () => app.reset(),
     /** Stops the animation loop. */
     stop: () => { running = false; },
   });
@@ -86,6 +93,7 @@ const LOOK_PER_PIXEL = 0.006;
 
 function attachControls(canvas, app) {
   const held = new Set();
+  let touch = null;
   const sendControls = () => {
     let x = 0;
     let y = 0;
@@ -94,32 +102,64 @@ function attachControls(canvas, app) {
       if (m) { x += m[0]; y += m[1]; }
     }
     const run = held.has('ShiftLeft') || held.has('ShiftRight');
+    const t = touch?.state;
+    if (t && (t.x !== 0 || t.y !== 0 || t.jump)) {
+      // The stick runs when pushed to its edge.
+      app.setControls(t.x, t.y, Math.hypot(t.x, t.y) > 0.95, t.jump);
+      return;
+    }
     app.setControls(Math.sign(x), Math.sign(y), run, held.has('Space'));
   };
-  // A scene with a player plays with pointer lock (click to capture, Esc to release); other
-  // scenes orbit by dragging.
+  // A scene with a player plays with pointer lock (click to capture, Esc to release; then the
+  // button grabs what the centre of the view shows); other scenes grab under the cursor, or
+  // orbit when the press is not on a body.
   const playable = () => app.stats().player !== undefined;
+  const locked = () => document.pointerLockElement === canvas;
+  const aspect = () => canvas.clientWidth / Math.max(1, canvas.clientHeight);
+  const pointAt = (e, grab) => {
+    const r = canvas.getBoundingClientRect();
+    const x = ((e.clientX - r.left) / Math.max(1, r.width)) * 2 - 1;
+    const y = 1 - ((e.clientY - r.top) / Math.max(1, r.height)) * 2;
+    app.setPointer(Math.max(-1, Math.min(1, x)), Math.max(-1, Math.min(1, y)), aspect(), grab);
+  };
   canvas.tabIndex = canvas.tabIndex >= 0 ? canvas.tabIndex : 0;
+  touch = attachTouch(canvas, app, sendControls);
   let drag = null;
   canvas.addEventListener('pointerdown', (e) => {
+    if (e.pointerType === 'touch') return;
     canvas.focus();
+    if (locked()) {
+      app.setPointer(0, 0, aspect(), true);
+      return;
+    }
     if (playable() && canvas.requestPointerLock) {
       canvas.requestPointerLock();
       return;
     }
+    pointAt(e, true);
     drag = { x: e.clientX, y: e.clientY };
     canvas.setPointerCapture(e.pointerId);
   });
   canvas.addEventListener('pointermove', (e) => {
-    if (document.pointerLockElement === canvas) {
+    if (e.pointerType === 'touch') return;
+    if (locked()) {
       app.look(-e.movementX * LOOK_PER_PIXEL, e.movementY * LOOK_PER_PIXEL);
       return;
     }
     if (!drag) return;
-    app.look(-(e.clientX - drag.x) * LOOK_PER_PIXEL, (e.clientY - drag.y) * LOOK_PER_PIXEL);
+    if (app.grabbing()) {
+      pointAt(e, true);
+    } else {
+      app.look(-(e.clientX - drag.x) * LOOK_PER_PIXEL, (e.clientY - drag.y) * LOOK_PER_PIXEL);
+    }
     drag = { x: e.clientX, y: e.clientY };
   });
-  canvas.addEventListener('pointerup', () => { drag = null; });
+  canvas.addEventListener('pointerup', (e) => {
+    if (e.pointerType === 'touch') return;
+    drag = null;
+    if (locked()) app.setPointer(0, 0, aspect(), false);
+    else app.clearPointer();
+  });
   window.addEventListener('keydown', (e) => {
     if (MOVE_KEYS[e.code] || e.code === 'Space' || e.code.startsWith('Shift')) {
       held.add(e.code);
@@ -132,6 +172,8 @@ function attachControls(canvas, app) {
     }
     // J drops more jellies where the scene has a dropper (the pile scene).
     if ((e.key === 'j' || e.key === 'J') && app.stats().dropper) app.dropJellies();
+    if (e.code === 'KeyF' && !e.repeat) app.throwBall();
+    if (e.code === 'KeyR' && !e.repeat) app.reset();
   });
   window.addEventListener('keyup', (e) => {
     if (held.delete(e.code)) sendControls();
@@ -142,4 +184,95 @@ function attachControls(canvas, app) {
     e.preventDefault();
     app.zoom(-Math.sign(e.deltaY));
   }, { passive: false });
+  return { pollGamepad: gamepadPoller(app, sendControls) };
+}
+
+// Touch: a virtual stick where a finger lands on the left half, dragging on the right half
+// looks, and a jump button (shown once the canvas is touched).
+const STICK_PX = 60;
+
+function attachTouch(canvas, app, sendControls) {
+  const state = { x: 0, y: 0, jump: false };
+  let stick = null;
+  let look = null;
+  const button = document.createElement('button');
+  button.type = 'button';
+  button.textContent = 'Jump';
+  button.className = 'wobble-jump';
+  button.hidden = true;
+  button.style.cssText = 'position:absolute;right:24px;bottom:24px;z-index:2;padding:18px;' +
+    'border-radius:50%;opacity:0.7;touch-action:none';
+  canvas.parentElement?.appendChild(button);
+  const press = (down) => (e) => { e.preventDefault(); state.jump = down; sendControls(); };
+  button.addEventListener('pointerdown', press(true));
+  button.addEventListener('pointerup', press(false));
+  button.addEventListener('pointercancel', press(false));
+  canvas.style.touchAction = 'none';
+  canvas.addEventListener('pointerdown', (e) => {
+    if (e.pointerType !== 'touch') return;
+    button.hidden = false;
+    const r = canvas.getBoundingClientRect();
+    if (e.clientX - r.left < r.width / 2 && !stick) {
+      stick = { id: e.pointerId, x: e.clientX, y: e.clientY };
+    } else if (!look) {
+      look = { id: e.pointerId, x: e.clientX, y: e.clientY };
+    }
+    canvas.setPointerCapture(e.pointerId);
+  });
+  canvas.addEventListener('pointermove', (e) => {
+    if (stick?.id === e.pointerId) {
+      const dx = (e.clientX - stick.x) / STICK_PX;
+      const dy = (stick.y - e.clientY) / STICK_PX;
+      const len = Math.max(1, Math.hypot(dx, dy));
+      state.x = dx / len;
+      state.y = dy / len;
+      sendControls();
+    } else if (look?.id === e.pointerId) {
+      app.look(-(e.clientX - look.x) * LOOK_PER_PIXEL, (e.clientY - look.y) * LOOK_PER_PIXEL);
+      look.x = e.clientX;
+      look.y = e.clientY;
+    }
+  });
+  const end = (e) => {
+    if (stick?.id === e.pointerId) {
+      stick = null;
+      state.x = 0;
+      state.y = 0;
+      sendControls();
+    }
+    if (look?.id === e.pointerId) look = null;
+  };
+  canvas.addEventListener('pointerup', end);
+  canvas.addEventListener('pointercancel', end);
+  return { state };
+}
+
+// Gamepad (standard mapping): left stick moves, right stick looks, A jumps, X throws, the left
+// stick pressed in runs. Polled once per frame; it takes over while it is used.
+const DEAD_ZONE = 0.15;
+const PAD_LOOK_PER_SECOND = 2.5;
+
+function gamepadPoller(app, sendControls) {
+  let active = false;
+  let throwWasDown = false;
+  return (dt) => {
+    const pad = navigator.getGamepads?.().find((p) => p && p.connected);
+    if (!pad) return;
+    const axis = (i) => (Math.abs(pad.axes[i] ?? 0) > DEAD_ZONE ? pad.axes[i] : 0);
+    const down = (i) => Boolean(pad.buttons[i]?.pressed);
+    const [mx, my, lx, ly] = [axis(0), -axis(1), axis(2), axis(3)];
+    const used = mx !== 0 || my !== 0 || down(0) || down(10);
+    if (used) {
+      app.setControls(mx, my, down(10), down(0));
+      active = true;
+    } else if (active) {
+      active = false;
+      sendControls();
+    }
+    if (lx !== 0 || ly !== 0) {
+      app.look(-lx * PAD_LOOK_PER_SECOND * dt, ly * PAD_LOOK_PER_SECOND * dt);
+    }
+    if (down(2) && !throwWasDown) app.throwBall();
+    throwWasDown = down(2);
+  };
 }

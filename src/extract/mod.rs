@@ -244,12 +244,19 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
         });
     }
     let static_spheres = scene.spheres.iter().filter(|s| s.velocity.is_none());
-    let static_iter = static_spheres.map(|s| (Vec3::from_array(s.centre), s.radius, s));
+    let static_iter = static_spheres.map(|s| {
+        (
+            Vec3::from_array(s.centre),
+            s.radius,
+            s.color,
+            s.casts_shadow,
+        )
+    });
     let ball_iter = game.balls.iter().filter_map(|b| {
         let (centre, _) = game.world.position_velocity(b.handle).ok()?;
-        Some((centre, b.radius, scene.spheres.get(b.scene_index)?))
+        Some((centre, b.radius, b.color, b.casts_shadow))
     });
-    for (centre, radius, desc) in static_iter.chain(ball_iter) {
+    for (centre, radius, color, casts_shadow) in static_iter.chain(ball_iter) {
         out.instances.push(ExtractedInstance {
             mesh: MeshKind::Sphere,
             world_from_local: Mat4::from_scale_rotation_translation(
@@ -257,10 +264,10 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
                 Quat::IDENTITY,
                 centre,
             ),
-            albedo: srgb_to_linear(desc.color),
+            albedo: srgb_to_linear(color),
             checker_tile: 0.0,
             specular: 0.5,
-            casts_shadow: desc.casts_shadow,
+            casts_shadow,
         });
     }
     extract_player(game, out);

@@ -12,8 +12,10 @@ pub struct Ball {
     pub handle: BodyHandle,
     /// Radius, metres.
     pub radius: f32,
-    /// Index into the scene's spheres.
-    pub scene_index: usize,
+    /// sRGB colour.
+    pub color: [f32; 3],
+    /// Whether it casts shadows.
+    pub casts_shadow: bool,
 }
 
 /// Adds the scene's spheres that have a velocity as balls.
@@ -38,7 +40,8 @@ pub fn add_balls(world: &mut World, scene: &SceneDesc) -> Result<Vec<Ball>, Body
         balls.push(Ball {
             handle,
             radius: s.radius,
-            scene_index: i,
+            color: s.color,
+            casts_shadow: s.casts_shadow,
         });
     }
     Ok(balls)

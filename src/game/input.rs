@@ -16,6 +16,22 @@ pub struct InputState {
     pub look: Vec2,
     /// Zoom steps since the last frame: positive moves the camera closer.
     pub zoom: f32,
+    /// Throw a ball where the camera looks (F): once, this frame.
+    pub throw: bool,
+    /// Grab held (mouse button or touch): picks the jelly or cloth under `pointer` when pressed,
+    /// drags it while held, lets go when released.
+    pub grab: bool,
+    /// The cursor, when it is over the view (with pointer lock: the centre of the view).
+    pub pointer: Option<Pointer>,
+}
+
+/// A cursor position on the view.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pointer {
+    /// Normalised device coordinates: x right, y up, each -1..=1.
+    pub ndc: Vec2,
+    /// The view's width over its height.
+    pub aspect: f32,
 }
 
 impl InputState {
@@ -30,14 +46,24 @@ impl InputState {
             jump: self.jump,
             look: Vec2::new(finite(self.look.x), finite(self.look.y)),
             zoom: finite(self.zoom),
+            throw: self.throw,
+            grab: self.grab,
+            pointer: self.pointer.filter(|p| {
+                p.ndc.is_finite()
+                    && p.ndc.abs().max_element() <= 1.0
+                    && p.aspect.is_finite()
+                    && p.aspect > 0.0
+            }),
         }
     }
 
-    /// The held controls only (look and zoom are per frame: a frame's later steps get none).
+    /// The held controls only (look, zoom and throw are per frame: a frame's later steps get
+    /// none).
     pub fn held(&self) -> Self {
         Self {
             look: Vec2::ZERO,
             zoom: 0.0,
+            throw: false,
             ..*self
         }
     }

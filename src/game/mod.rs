@@ -5,6 +5,7 @@ mod bodies;
 mod camera;
 pub mod dropper;
 mod input;
+mod interact;
 mod level;
 mod player;
 mod replay;
@@ -14,7 +15,8 @@ mod surface;
 pub use balls::Ball;
 pub use bodies::{add_jelly, BodyError, Deformable};
 pub use camera::{CameraRig, OrbitCamera};
-pub use input::InputState;
+pub use input::{InputState, Pointer};
+pub use interact::{Grab, MAX_THROWN};
 pub use level::{box_collider, world_config};
 pub use player::Player;
 pub use replay::{Replay, ReplayError, TraceRow};
@@ -46,6 +48,10 @@ pub struct Game {
     pub player: Option<Player>,
     /// Controls held this frame (every step of the frame uses them).
     held: InputState,
+    /// The particle held by the cursor, if any.
+    pub grab: Option<Grab>,
+    /// Balls the player threw, oldest first.
+    thrown: Vec<crate::physics::world::BodyHandle>,
     /// Jelly cubes the dropper has added.
     dropped: u32,
 }
@@ -88,6 +94,8 @@ impl Game {
             camera,
             player,
             held: InputState::default(),
+            grab: None,
+            thrown: Vec::new(),
             dropped: 0,
         };
         game.drop_count(initial).map_err(|error| BodyError {
@@ -103,11 +111,57 @@ impl Game {
         let input = input.sanitized();
         self.camera.apply(&input);
         self.held = input.held();
+        if input.throw {
+            self.throw_ball();
+        }
+        let ray = input
+            .pointer
+            .and_then(|p| interact::pointer_ray(&self.camera, &p));
+        match (input.grab, self.grab, ray) {
+            (false, _, _) => self.grab = None,
+            (true, None, Some((origin, dir))) => {
+                self.grab = interact::pick(&self.world, &self.bodies, origin, dir);
+            }
+            _ => {}
+        }
+    }
+
+    /// Throws a ball from the player's head (or the eye, without a player) where the camera
+    /// looks.
+    pub fn throw_ball(&mut self) {
+        let eye = self.camera.eye();
+        let Some(dir) = (self.camera.target() - eye).try_normalize() else {
+            return;
+        };
+        let (from, carry) = match (&self.player, self.player_head()) {
+            (Some(p), Some(head)) => (head + dir * (p.radius + 0.3), p.motion),
+            _ => (eye + dir * 0.5, Vec3::ZERO),
+        };
+        let thrown = interact::throw(
+            &mut self.world,
+            &mut self.balls,
+            &mut self.thrown,
+            from,
+            dir,
+            carry,
+        );
+        if let Err(e) = thrown {
+            log::error!("throwing a ball: {e}");
+        }
     }
 
     /// Advances the simulation by one fixed step: the player moves, the world steps, the player
     /// feels the bodies it pushed, the spring camera follows.
     pub fn step(&mut self, dt: f32) {
+        if let (Some(grab), Some(pointer)) = (self.grab, self.held.pointer) {
+            if let Some((origin, dir)) = interact::pointer_ray(&self.camera, &pointer) {
+                let target = origin + dir * grab.distance;
+                if let Err(e) = interact::drag(&mut self.world, &self.bodies, &grab, target, dt) {
+                    log::error!("grab: {e}");
+                    self.grab = None;
+                }
+            }
+        }
         if let Some(p) = &mut self.player {
             let look = self.camera.target() - self.camera.eye();
             p.control(&self.held, Vec2::new(look.x, look.z), &mut self.world, dt);

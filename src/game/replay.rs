@@ -10,10 +10,11 @@
 //!     { "steps": 60, "jump": true } ] }
 //! ```
 //!
-//! Each entry holds its controls for `steps` fixed steps (default 1); `look` (radians: yaw
-//! left, pitch up) and `zoom` (wheel steps) act once, at the entry's first step.
+//! Each entry holds its controls for `steps` fixed steps (default 1): `move`, `run`, `jump`,
+//! `grab` and `pointer` (normalised device coordinates on a 16:9 view); `look` (radians: yaw
+//! left, pitch up), `zoom` (wheel steps) and `throw` act once, at the entry's first step.
 
-use super::InputState;
+use super::{InputState, Pointer};
 use glam::{Vec2, Vec3};
 use serde::Deserialize;
 
@@ -53,7 +54,19 @@ pub struct ReplayEntry {
     /// Wheel steps at the entry's first step (positive: closer).
     #[serde(default)]
     pub zoom: f32,
+    /// Throw a ball at the entry's first step.
+    #[serde(default)]
+    pub throw: bool,
+    /// Grab held (picks what is under `pointer` when it starts).
+    #[serde(default)]
+    pub grab: bool,
+    /// The cursor in normalised device coordinates (x right, y up, -1..=1) on a 16:9 view.
+    #[serde(default)]
+    pub pointer: Option<[f32; 2]>,
 }
+
+/// The view shape replays assume for `pointer`.
+pub const REPLAY_ASPECT: f32 = 16.0 / 9.0;
 
 fn one() -> u32 {
     1
@@ -109,6 +122,14 @@ impl Replay {
                     "must be within -10..=10 radians".into(),
                 ));
             }
+            if e.pointer
+                .is_some_and(|p| p.iter().any(|c| !(-1.0..=1.0).contains(c)))
+            {
+                return Err(fail(
+                    format!("inputs[{i}].pointer"),
+                    "must have both components within -1..=1".into(),
+                ));
+            }
             if !(-100.0..=100.0).contains(&e.zoom) {
                 return Err(fail(
                     format!("inputs[{i}].zoom"),
@@ -139,10 +160,17 @@ impl Replay {
                 jump: e.jump,
                 look: Vec2::ZERO,
                 zoom: 0.0,
+                throw: false,
+                grab: e.grab,
+                pointer: e.pointer.map(|p| Pointer {
+                    ndc: Vec2::from_array(p),
+                    aspect: REPLAY_ASPECT,
+                }),
             };
             let first = InputState {
                 look: Vec2::from_array(e.look),
                 zoom: e.zoom,
+                throw: e.throw,
                 ..held
             };
             std::iter::once(first).chain(std::iter::repeat_n(held, e.steps as usize - 1))

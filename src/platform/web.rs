@@ -153,6 +153,40 @@ impl Wobble {
         (self.input.run, self.input.jump) = (run, jump);
     }
 
+    /// The cursor over the canvas in normalised device coordinates (x right, y up, -1..=1) on a
+    /// view `aspect` wide per unit of height, and whether the grab button is down: pressing it
+    /// over a jelly or cloth grabs it, holding drags it, releasing lets go.
+    #[wasm_bindgen(js_name = setPointer)]
+    pub fn set_pointer(&mut self, x: f32, y: f32, aspect: f32, grab: bool) {
+        self.input.pointer = Some(crate::game::Pointer {
+            ndc: glam::Vec2::new(x, y),
+            aspect,
+        });
+        self.input.grab = grab;
+    }
+
+    /// The cursor left the canvas: no pointer, no grab.
+    #[wasm_bindgen(js_name = clearPointer)]
+    pub fn clear_pointer(&mut self) {
+        (self.input.pointer, self.input.grab) = (None, false);
+    }
+
+    /// Whether the cursor holds a jelly or cloth now.
+    pub fn grabbing(&self) -> bool {
+        self.app.game().grab.is_some()
+    }
+
+    /// Throws a ball where the camera looks (F), at the next frame.
+    #[wasm_bindgen(js_name = throwBall)]
+    pub fn throw_ball(&mut self) {
+        self.input.throw = true;
+    }
+
+    /// Starts the scene again (R).
+    pub fn reset(&mut self) -> Result<(), JsError> {
+        self.app.reset().map_err(|e| JsError::new(&e.to_string()))
+    }
+
     /// Switches shadows between `volumes` (stencil shadow volumes) and `maps` (shadow maps).
     #[wasm_bindgen(js_name = setShadowMode)]
     pub fn set_shadow_mode(&mut self, mode: &str) -> Result<(), JsError> {
@@ -251,6 +285,8 @@ impl Wobble {
         set("dropper", (drop_count > 0).into()).map_err(js_err)?;
         set("dropCount", drop_count.into()).map_err(js_err)?;
         set("dropped", game.dropped().into()).map_err(js_err)?;
+        set("grabbing", game.grab.is_some().into()).map_err(js_err)?;
+        set("balls", (game.balls.len() as f64).into()).map_err(js_err)?;
         if let Some(p) = &game.player {
             let player = js_sys::Object::new();
             let put =

@@ -166,11 +166,20 @@ test('held keys walk the player in the level', async () => {
     await browser.page.keyboard.down('KeyW');
     await browser.page.waitForTimeout(1500);
     await browser.page.keyboard.up('KeyW');
-    const moved = await browser.page.evaluate(() => window.wobble.stats().player);
+    const stats = await browser.page.evaluate(() => window.wobble.stats());
+    const moved = stats.player;
     // The camera starts behind the player, looking along -z: W walks it that way.
     const dz = moved.z - first.player.z;
     console.log(`W held 1.5 s: the player moved ${dz.toFixed(2)} m along z (${first.steps} steps in)`);
     assert.ok(dz < -0.5, `the player moved only ${dz} m`);
+    // F throws a ball; R puts everything back where the scene starts.
+    const balls = stats.balls;
+    await browser.page.keyboard.press('KeyF');
+    await waitForStats(browser.page, new Function(`return (s) => s.balls === ${balls + 1}`)());
+    await browser.page.keyboard.press('KeyR');
+    const reset = await waitForStats(browser.page, new Function(
+      `return (s) => s.balls === ${balls} && Math.abs(s.player.z - ${first.player.z}) < 0.05`)());
+    assert.equal(reset.error, undefined);
     assert.deepEqual(browser.consoleErrors, []);
   } finally {
     await browser.close();

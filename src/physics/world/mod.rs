@@ -419,6 +419,29 @@ impl World {
         best
     }
 
+    /// Puts a ball somewhere else with a new velocity (wakes it).
+    pub fn set_ball(
+        &mut self,
+        h: BodyHandle,
+        position: Vec3,
+        velocity: Vec3,
+    ) -> Result<(), WorldError> {
+        if !(position.is_finite() && velocity.is_finite()) {
+            return Err(WorldError::InvalidDesc {
+                what: "ball position and velocity must be finite",
+            });
+        }
+        let b = self.body_mut(h)?;
+        match &mut b.shape {
+            Shape::Ball(s) => {
+                (s.pos, s.vel) = (position, velocity);
+                (b.asleep, b.calm) = (false, 0.0);
+                Ok(())
+            }
+            _ => Err(WorldError::WrongBodyKind { expected: "a ball" }),
+        }
+    }
+
     /// Changes a body's material (wakes it).
     pub fn set_material(&mut self, h: BodyHandle, material: Material) -> Result<(), WorldError> {
         material.validate()?;
