@@ -84,7 +84,7 @@ impl Player {
             on_ground: false,
             half_height,
             radius: desc.radius,
-            walkable: desc.slope_limit_degrees.to_radians().cos(),
+            walkable: libm::cosf(desc.slope_limit_degrees.to_radians()),
             desc: desc.clone(),
             on_static: false,
         })
@@ -105,9 +105,10 @@ impl Player {
         self.desc.color
     }
 
-    /// Unit vector it faces.
+    /// Unit vector it faces. (The game's angles go through libm: the same bits natively and in
+    /// wasm, which the state hash needs.)
     pub fn facing(&self) -> Vec3 {
-        Vec3::new(-self.yaw.sin(), 0.0, -self.yaw.cos())
+        Vec3::new(-libm::sinf(self.yaw), 0.0, -libm::cosf(self.yaw))
     }
 
     /// Before the world steps: velocity from the controls (`forward` is the camera's horizontal
@@ -133,7 +134,7 @@ impl Player {
         let change = (wish - horizontal).clamp_length_max(accel * dt);
         (self.vel.x, self.vel.z) = (horizontal.x + change.x, horizontal.y + change.y);
         if wish.length_squared() > 1e-6 {
-            let target = (-wish.x).atan2(-wish.y);
+            let target = libm::atan2f(-wish.x, -wish.y);
             let turn = wrap_angle(target - self.yaw);
             self.yaw = wrap_angle(self.yaw + turn.clamp(-TURN_RATE * dt, TURN_RATE * dt));
         }

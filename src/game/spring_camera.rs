@@ -18,7 +18,7 @@ use super::surface::nearest_surface;
 use super::{Deformable, InputState};
 use crate::physics::world::World;
 use crate::scene::SpringDesc;
-use glam::{Mat4, Quat, Vec3};
+use glam::{Mat4, Vec2, Vec3};
 
 /// Pitch limits of the camera about the head (radians): never under the feet, never overhead.
 const MIN_PITCH: f32 = -0.6;
@@ -27,6 +27,13 @@ const MIN_LENGTH: f32 = 1.0;
 const MAX_LENGTH: f32 = 30.0;
 /// Push-out passes per step (a corner of two walls takes two).
 const PUSH_PASSES: usize = 3;
+
+/// `v` turned by `angle` about +Y (as `Quat::from_rotation_y`, with libm's sine so the page and
+/// native runs agree bit for bit).
+fn yaw_by(v: Vec3, angle: f32) -> Vec3 {
+    let (s, c) = (libm::sinf(angle), libm::cosf(angle));
+    Vec3::new(v.x * c + v.z * s, v.y, -v.x * s + v.z * c)
+}
 
 /// The spring camera's state.
 #[derive(Clone, Debug, PartialEq)]
@@ -54,7 +61,7 @@ impl SpringCamera {
     pub fn new(desc: &SpringDesc, head: Vec3, facing: Vec3, fov_y: f32, near: f32) -> Self {
         let pitch = desc.pitch_degrees.to_radians();
         let back = -facing.normalize_or(Vec3::NEG_Z);
-        let dir = back * pitch.cos() + Vec3::Y * pitch.sin();
+        let dir = back * libm::cosf(pitch) + Vec3::Y * libm::sinf(pitch);
         Self {
             pos: head + dir * desc.length,
             vel: Vec3::ZERO,
@@ -70,19 +77,20 @@ impl SpringCamera {
     /// Mouse look and wheel, once per frame: turns the camera about the head, within limits.
     pub fn apply(&mut self, input: &InputState) {
         let input = input.sanitized();
-        self.length = (self.length * 0.9f32.powf(input.zoom)).clamp(MIN_LENGTH, MAX_LENGTH);
+        self.length = (self.length * libm::powf(0.9, input.zoom)).clamp(MIN_LENGTH, MAX_LENGTH);
         let offset = self.pos - self.target;
         let dist = offset.length();
         if dist < 1e-4 {
             return;
         }
-        let pitch = (offset.y / dist).clamp(-1.0, 1.0).asin();
+        let pitch = libm::asinf((offset.y / dist).clamp(-1.0, 1.0));
         let new_pitch = (pitch + input.look.y).clamp(MIN_PITCH, MAX_PITCH);
         self.pitch = (self.pitch + input.look.y).clamp(MIN_PITCH, MAX_PITCH);
-        let yawed = Quat::from_rotation_y(input.look.x) * offset;
+        let yawed = yaw_by(offset, input.look.x);
         let flat = Vec3::new(yawed.x, 0.0, yawed.z).normalize_or(Vec3::Z);
-        self.pos = self.target + (flat * new_pitch.cos() + Vec3::Y * new_pitch.sin()) * dist;
-        self.vel = Quat::from_rotation_y(input.look.x) * self.vel;
+        let (sin, cos) = (libm::sinf(new_pitch), libm::cosf(new_pitch));
+        self.pos = self.target + (flat * cos + Vec3::Y * sin) * dist;
+        self.vel = yaw_by(self.vel, input.look.x);
     }
 
     /// One fixed step: the spring force from the head (moving at `head_vel`), gravity, then the
@@ -103,9 +111,9 @@ impl SpringCamera {
         let flat = Vec3::new(chi.x, 0.0, chi.z)
             .try_normalize()
             .unwrap_or(Vec3::Z);
-        let theta = chi.y.clamp(-1.0, 1.0).asin();
+        let theta = libm::asinf(chi.y.clamp(-1.0, 1.0));
         // Unit directions of growing pitch and of yaw.
-        let up = flat * -theta.sin() + Vec3::Y * theta.cos();
+        let up = flat * -chi.y + Vec3::Y * Vec2::new(chi.x, chi.z).length();
         let side = Vec3::Y.cross(flat);
         let v_rel = self.vel - head_vel;
         let spring = -(d.stiffness * (l - self.length) + d.damping * v_rel.dot(chi)) * chi

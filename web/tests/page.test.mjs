@@ -3,7 +3,8 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { mkdirSync, writeFileSync } from 'node:fs';
-import { join } from 'node:path';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
 import { BASE_URL, NO_WEBGPU_FLAGS, openBrowser, waitForStats } from './browser.mjs';
 
 const OUT = process.env.WOBBLE_OUT ?? 'target/browser';
@@ -170,7 +171,8 @@ test('held keys walk the player in the level', async () => {
     const moved = stats.player;
     // The camera starts behind the player, looking along -z: W walks it that way.
     const dz = moved.z - first.player.z;
-    console.log(`W held 1.5 s: the player moved ${dz.toFixed(2)} m along z (${first.steps} steps in)`);
+    console.log(`W held 1.5 s: the player moved ${dz.toFixed(2)} m along z (${first.steps} steps in);` +
+      ` level physics ${stats.physicsMs.toFixed(2)} ms per 1/120 s step in the page`);
     assert.ok(dz < -0.5, `the player moved only ${dz} m`);
     // F throws a ball; R puts everything back where the scene starts.
     const balls = stats.balls;
@@ -193,7 +195,8 @@ test('a replay played in the page gives the native state hash', async () => {
     await waitForStats(browser.page, (s) => s.frame >= 1);
     const file = 'tests/replays/jump-onto-jelly.json';
     const wasm = await browser.page.evaluate((url) => window.wobble.replay(url), file);
-    const native = execFileSync(BIN, ['replay', '--input', file], { encoding: 'utf8' }).trim();
+    const repoFile = join(dirname(fileURLToPath(import.meta.url)), '..', '..', file);
+    const native = execFileSync(BIN, ['replay', '--input', repoFile], { encoding: 'utf8' }).trim();
     console.log(`replay ${file}: wasm ${wasm}, native ${native}`);
     assert.match(native, /^[0-9a-f]{16}$/);
     assert.equal(wasm, native);
