@@ -138,30 +138,17 @@ fn the_cursor_grabs_a_jelly_and_drags_it_and_f_throws_a_ball() {
     use wobble::game::Pointer;
     let mut g = Game::new(wobble::scene::load_scene("level").expect("level")).expect("builds");
     hold(&mut g, InputState::default(), 60);
-    // The purple jelly by the spawn point: aim the cursor at its highest particle.
-    let jelly = g
-        .bodies
-        .iter()
-        .rposition(|b| b.centre.is_some())
-        .expect("jellies");
-    let top = |g: &Game, i: usize| {
-        g.world
-            .mesh(g.bodies[jelly].handle)
-            .expect("mesh")
-            .particles
-            .pos[i]
-    };
-    let mesh = g.world.mesh(g.bodies[jelly].handle).expect("mesh");
-    let (highest, _) = mesh
-        .particles
-        .pos
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.y.total_cmp(&b.1.y))
-        .expect("particles");
+    // The purple jelly by the spawn point: aim the cursor inside its top face (off its diagonals
+    // and vertices, where a ray meets only triangle edges).
+    let jelly = g.bodies.iter().rposition(|b| b.centre.is_some()).expect("jellies");
+    let top = |g: &Game, i: usize| g.world.mesh(g.bodies[jelly].handle).expect("mesh").particles.pos[i];
+    let pos = &g.world.mesh(g.bodies[jelly].handle).expect("mesh").particles.pos;
+    let high = pos.iter().map(|q| q.y).fold(f32::MIN, f32::max);
+    let face: Vec<Vec3> = pos.iter().copied().filter(|q| q.y > high - 0.05).collect();
+    let aim = face.iter().copied().sum::<Vec3>() / face.len() as f32 + Vec3::new(0.07, 0.0, 0.03);
     let aspect = 16.0 / 9.0;
     let clip = g.camera.clip_from_view(aspect) * g.camera.view_from_world();
-    let p = clip * top(&g, highest).extend(1.0);
+    let p = clip * aim.extend(1.0);
     let ndc = Vec2::new(p.x / p.w, p.y / p.w);
     let grab = |ndc: Vec2| InputState {
         grab: true,
@@ -220,4 +207,28 @@ fn the_cursor_grabs_a_jelly_and_drags_it_and_f_throws_a_ball() {
         );
     }
     assert_eq!(g.balls.len(), balls + wobble::game::MAX_THROWN);
+}
+
+#[test]
+fn a_gap_narrower_than_the_capsule_stops_it_without_shooting_it_through() {
+    // Two crates 0.5 m apart (the capsule is 0.6 m wide), one turned 15 degrees: the pushes out
+    // of the two disagree.
+    let mut g = game(
+        r#""ground": { "half_size": 12, "color": [0.5, 0.6, 0.4], "tile": 1 },
+           "boxes": [
+             { "centre": [-0.75, 0.8, -2], "half_extents": [0.5, 0.8, 0.3], "color": [0.7, 0.5, 0.3] },
+             { "centre": [0.75, 0.8, -2], "half_extents": [0.5, 0.8, 0.3], "yaw_degrees": 15, "color": [0.7, 0.5, 0.3] } ]"#,
+    );
+    hold(&mut g, InputState::default(), 30);
+    let mut fastest = 0.0f32;
+    let mut furthest = f32::MAX;
+    for _ in 0..360 {
+        hold(&mut g, forward(true), 1);
+        let p = g.player.as_ref().expect("player");
+        fastest = fastest.max(p.motion.length());
+        furthest = furthest.min(p.pos.z);
+    }
+    println!("gap: got to z {furthest:.3}, fastest {fastest:.2} m/s");
+    assert!(furthest > -2.0, "squeezed through the gap to z {furthest}");
+    assert!(fastest < 8.0, "shot at {fastest} m/s");
 }

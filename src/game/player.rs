@@ -25,6 +25,8 @@ const PUSH_PASSES: usize = 4;
 const SAMPLES: usize = 5;
 /// How far down the controller looks for ground under a walking player (stairs, slopes).
 const SNAP: f32 = 0.06;
+/// Depth left after the push-out that counts as wedged (metres).
+const STUCK: f32 = 0.01;
 /// Share of its weight a body must carry, per step, to count as ground.
 const SUPPORT: f32 = 0.4;
 /// Rate (1/s) at which the legs absorb bouncing on a soft body: a 30 kg player on a light
@@ -149,9 +151,18 @@ impl Player {
             .ceil()
             .clamp(1.0, 32.0);
         self.on_static = false;
+        let stuck_at_start = self.penetration(world) > STUCK;
         for _ in 0..moves as u32 {
+            let before = self.pos;
             self.pos += delta / moves;
             self.push_out(world);
+            if !stuck_at_start && self.penetration(world) > STUCK {
+                // Wedged (a gap narrower than the capsule, a corner): the pushes disagree, and
+                // following them would shoot it through. Stay where it was.
+                self.pos = before;
+                (self.vel.x, self.vel.z) = (0.0, 0.0);
+                break;
+            }
         }
         if self.on_ground && !jumping && !self.on_static && self.vel.y <= 0.0 {
             // Walking down a slope or off a small step: keep the feet on the ground.
@@ -173,13 +184,31 @@ impl Player {
     /// After the world steps: the bodies' push-back changes the player's momentum, and a body
     /// that carried enough of its weight counts as ground.
     pub fn react(&mut self, world: &World, dt: f32) {
-        let impulse = world.capsule_impulse(self.handle).unwrap_or(Vec3::ZERO);
+        let mut impulse = world.capsule_impulse(self.handle).unwrap_or(Vec3::ZERO);
+        // Sideways, the bodies push back at most as hard as the legs push (a stretched flag or a
+        // wedged jelly stops the player; it does not sling it back down the hill).
+        let legs = self.desc.mass * GROUND_ACCEL * dt;
+        let flat = Vec2::new(impulse.x, impulse.z).clamp_length_max(legs);
+        (impulse.x, impulse.z) = (flat.x, flat.y);
         self.vel += impulse / self.desc.mass;
         let weight = self.desc.mass * world.config().step.environment.gravity.length() * dt;
         self.on_ground = self.on_static || impulse.y > SUPPORT * weight;
         if self.on_ground && !self.on_static {
             self.vel.y /= 1.0 + KNEES * dt;
         }
+    }
+
+    /// How deep the capsule is inside any static collider (0 when clear).
+    fn penetration(&self, world: &World) -> f32 {
+        let mut deepest = 0.0f32;
+        for k in 0..SAMPLES {
+            let along = -1.0 + 2.0 * k as f32 / (SAMPLES - 1) as f32;
+            let sample = self.pos + Vec3::Y * (along * self.half_height);
+            world.static_hits(sample, self.radius, |hit| {
+                deepest = deepest.max(self.radius - hit.distance);
+            });
+        }
+        deepest
     }
 
     /// Pushes the capsule out of every static collider its sample spheres are inside, and

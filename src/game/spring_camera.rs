@@ -9,7 +9,8 @@
 //! The seed's spring holds only the distance: a camera dragged behind a walking player trails
 //! down to head height, and one that stops moves freely round the head. So the same spring
 //! (stiffness on the arc length, damping on the velocity across the spring) also holds the pitch
-//! the mouse chose, and damps sideways swinging; the yaw is the mouse's alone.
+//! and the yaw the mouse chose: walls and the player's walking push the camera about, it comes
+//! back.
 //! It collides: after each step it is pushed out of static colliders and deforming bodies, and
 //! when a wall comes between it and the player it moves in front of the wall. The wheel changes
 //! the natural length.
@@ -26,7 +27,12 @@ const MAX_PITCH: f32 = 1.35;
 const MIN_LENGTH: f32 = 1.0;
 const MAX_LENGTH: f32 = 30.0;
 /// Push-out passes per step (a corner of two walls takes two).
-const PUSH_PASSES: usize = 3;
+const PUSH_PASSES: usize = 8;
+
+/// An angle brought into -pi..pi.
+fn wrap_angle(a: f32) -> f32 {
+    (a + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI
+}
 
 /// `v` turned by `angle` about +Y (as `Quat::from_rotation_y`, with libm's sine so the page and
 /// native runs agree bit for bit).
@@ -48,6 +54,9 @@ pub struct SpringCamera {
     pub length: f32,
     /// Elevation the camera is held at above the head, radians (mouse look changes it).
     pub pitch: f32,
+    /// Direction (about +Y, from the head) the camera is held at, radians (mouse look changes
+    /// it; walls and the player's walking do not).
+    pub yaw: f32,
     /// Parameters from the scene.
     pub desc: SpringDesc,
     /// Vertical field of view, radians.
@@ -68,6 +77,7 @@ impl SpringCamera {
             target: head,
             length: desc.length,
             pitch,
+            yaw: libm::atan2f(back.x, back.z),
             desc: desc.clone(),
             fov_y,
             near,
@@ -86,6 +96,7 @@ impl SpringCamera {
         let pitch = libm::asinf((offset.y / dist).clamp(-1.0, 1.0));
         let new_pitch = (pitch + input.look.y).clamp(MIN_PITCH, MAX_PITCH);
         self.pitch = (self.pitch + input.look.y).clamp(MIN_PITCH, MAX_PITCH);
+        self.yaw = wrap_angle(self.yaw + input.look.x);
         let yawed = yaw_by(offset, input.look.x);
         let flat = Vec3::new(yawed.x, 0.0, yawed.z).normalize_or(Vec3::Z);
         let (sin, cos) = (libm::sinf(new_pitch), libm::cosf(new_pitch));
@@ -115,10 +126,13 @@ impl SpringCamera {
         // Unit directions of growing pitch and of yaw.
         let up = flat * -chi.y + Vec3::Y * Vec2::new(chi.x, chi.z).length();
         let side = Vec3::Y.cross(flat);
+        let phi = libm::atan2f(flat.x, flat.z);
+        let arc = self.length * Vec2::new(chi.x, chi.z).length();
         let v_rel = self.vel - head_vel;
         let spring = -(d.stiffness * (l - self.length) + d.damping * v_rel.dot(chi)) * chi
             - (d.stiffness * self.length * (theta - self.pitch) + d.damping * v_rel.dot(up)) * up
-            - d.damping * v_rel.dot(side) * side;
+            - (d.stiffness * arc * wrap_angle(phi - self.yaw) + d.damping * v_rel.dot(side))
+                * side;
         let gravity = world.config().step.environment.gravity * d.gravity;
         // Semi-implicit Euler: the velocity first, then the position with it.
         self.vel += (spring / d.mass + gravity) * dt;
