@@ -140,9 +140,24 @@ fn the_cursor_grabs_a_jelly_and_drags_it_and_f_throws_a_ball() {
     hold(&mut g, InputState::default(), 60);
     // The purple jelly by the spawn point: aim the cursor inside its top face (off its diagonals
     // and vertices, where a ray meets only triangle edges).
-    let jelly = g.bodies.iter().rposition(|b| b.centre.is_some()).expect("jellies");
-    let top = |g: &Game, i: usize| g.world.mesh(g.bodies[jelly].handle).expect("mesh").particles.pos[i];
-    let pos = &g.world.mesh(g.bodies[jelly].handle).expect("mesh").particles.pos;
+    let jelly = g
+        .bodies
+        .iter()
+        .rposition(|b| b.centre.is_some())
+        .expect("jellies");
+    let top = |g: &Game, i: usize| {
+        g.world
+            .mesh(g.bodies[jelly].handle)
+            .expect("mesh")
+            .particles
+            .pos[i]
+    };
+    let pos = &g
+        .world
+        .mesh(g.bodies[jelly].handle)
+        .expect("mesh")
+        .particles
+        .pos;
     let high = pos.iter().map(|q| q.y).fold(f32::MIN, f32::max);
     let face: Vec<Vec3> = pos.iter().copied().filter(|q| q.y > high - 0.05).collect();
     let aim = face.iter().copied().sum::<Vec3>() / face.len() as f32 + Vec3::new(0.07, 0.0, 0.03);

@@ -131,8 +131,7 @@ impl SpringCamera {
         let v_rel = self.vel - head_vel;
         let spring = -(d.stiffness * (l - self.length) + d.damping * v_rel.dot(chi)) * chi
             - (d.stiffness * self.length * (theta - self.pitch) + d.damping * v_rel.dot(up)) * up
-            - (d.stiffness * arc * wrap_angle(phi - self.yaw) + d.damping * v_rel.dot(side))
-                * side;
+            - (d.stiffness * arc * wrap_angle(phi - self.yaw) + d.damping * v_rel.dot(side)) * side;
         let gravity = world.config().step.environment.gravity * d.gravity;
         // Semi-implicit Euler: the velocity first, then the position with it.
         self.vel += (spring / d.mass + gravity) * dt;
