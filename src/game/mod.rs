@@ -29,6 +29,11 @@ use crate::scene::{CameraMode, SceneDesc, TerrainGrid};
 use glam::{Vec2, Vec3};
 use std::sync::Arc;
 
+/// An angle brought into -pi..pi (the player's facing, the camera's yaw).
+fn wrap_angle(a: f32) -> f32 {
+    (a + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI
+}
+
 /// Everything that changes while a scene runs.
 #[derive(Clone, Debug)]
 pub struct Game {

@@ -7,7 +7,7 @@
 //! contact impulses; what they push back with comes to the player as a change of momentum, so a
 //! jelly carries its weight and a heavy one slows it down.
 
-use super::InputState;
+use super::{wrap_angle, InputState};
 use crate::physics::world::{BodyHandle, CapsuleDesc, Material, World, WorldError};
 use crate::scene::PlayerDesc;
 use glam::{Vec2, Vec3};
@@ -198,12 +198,17 @@ impl Player {
         }
     }
 
+    /// Centre of sample sphere `k` of [`SAMPLES`], bottom to top of the core.
+    fn sample(&self, k: usize) -> Vec3 {
+        let along = -1.0 + 2.0 * k as f32 / (SAMPLES - 1) as f32;
+        self.pos + Vec3::Y * (along * self.half_height)
+    }
+
     /// How deep the capsule is inside any static collider (0 when clear).
     fn penetration(&self, world: &World) -> f32 {
         let mut deepest = 0.0f32;
         for k in 0..SAMPLES {
-            let along = -1.0 + 2.0 * k as f32 / (SAMPLES - 1) as f32;
-            let sample = self.pos + Vec3::Y * (along * self.half_height);
+            let sample = self.sample(k);
             world.static_hits(sample, self.radius, |hit| {
                 deepest = deepest.max(self.radius - hit.distance);
             });
@@ -218,8 +223,7 @@ impl Player {
         for _ in 0..PUSH_PASSES {
             let mut moved = false;
             for k in 0..SAMPLES {
-                let along = -1.0 + 2.0 * k as f32 / (SAMPLES - 1) as f32;
-                let sample = self.pos + Vec3::Y * (along * self.half_height);
+                let sample = self.sample(k);
                 let mut deepest: Option<(f32, Vec3)> = None;
                 world.static_hits(sample, r, |hit| {
                     if deepest.is_none_or(|(d, _)| hit.distance < d) {
@@ -254,9 +258,4 @@ impl Player {
             }
         }
     }
-}
-
-/// An angle brought into -pi..pi.
-fn wrap_angle(a: f32) -> f32 {
-    (a + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI
 }

@@ -16,7 +16,7 @@
 //! the natural length.
 
 use super::surface::nearest_surface;
-use super::{Deformable, InputState};
+use super::{wrap_angle, Deformable, InputState};
 use crate::physics::world::World;
 use crate::scene::SpringDesc;
 use glam::{Mat4, Vec2, Vec3};
@@ -28,11 +28,6 @@ const MIN_LENGTH: f32 = 1.0;
 const MAX_LENGTH: f32 = 30.0;
 /// Push-out passes per step (a corner of two walls takes two).
 const PUSH_PASSES: usize = 8;
-
-/// An angle brought into -pi..pi.
-fn wrap_angle(a: f32) -> f32 {
-    (a + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI
-}
 
 /// `v` turned by `angle` about +Y (as `Quat::from_rotation_y`, with libm's sine so the page and
 /// native runs agree bit for bit).
