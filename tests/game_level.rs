@@ -135,3 +135,56 @@ fn the_game_steps_deterministically() {
     }
     assert_ne!(a.state_hash(), c.state_hash());
 }
+
+#[test]
+fn the_tablecloth_drapes_over_the_boulder_past_its_equator() {
+    let mut game = level();
+    let boulder = &game.scene.spheres[0];
+    let (centre, radius) = (Vec3::from_array(boulder.centre), boulder.radius);
+    for _ in 0..480 {
+        game.step(DT);
+    }
+    let cloth = game
+        .bodies
+        .iter()
+        .filter(|b| b.two_sided)
+        .map(|b| {
+            &game
+                .world
+                .mesh(b.handle)
+                .expect("a deformable")
+                .particles
+                .pos
+        })
+        .find(|pos| {
+            let mean = pos.iter().copied().sum::<Vec3>() / pos.len() as f32;
+            (mean.x - centre.x).hypot(mean.z - centre.z) < radius
+        })
+        .expect("a cloth lies on the boulder");
+    let below = cloth.iter().filter(|p| p.y < centre.y).count();
+    let lowest = cloth.iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
+    let inside = cloth
+        .iter()
+        .map(|&p| radius - p.distance(centre))
+        .fold(0.0, f32::max);
+    println!(
+        "{below} of {} particles below the equator, lowest {:.2} m under the centre, {inside:.3} m deepest inside",
+        cloth.len(),
+        centre.y - lowest
+    );
+    // A tablecloth, not a cap: a third of it hangs below the sphere's equator.
+    assert!(
+        below * 3 > cloth.len(),
+        "only {below} of {} below the equator",
+        cloth.len()
+    );
+    assert!(
+        centre.y - lowest > 0.4,
+        "the lowest corner hangs {:.2} m down",
+        centre.y - lowest
+    );
+    assert!(
+        inside < 0.02,
+        "a particle is {inside:.3} m inside the boulder"
+    );
+}

@@ -1,30 +1,24 @@
-//! Screenshot tests: native captures against `tests/reference/*.png`, compared with FLIP.
-//!
-//! On a mismatch, `NAME.actual.png` and `NAME.diff.png` are written next to the reference.
-//! `WOBBLE_UPDATE_REFERENCES=1` (or `cargo xtask test --update-references`) rewrites the
-//! references instead. No GPU adapter is a failure, never a skip.
+//! Screenshot tests: native captures against `tests/reference/*.png`, compared with FLIP
+//! (see `support/reference.rs`). No GPU adapter is a failure, never a skip.
+
+#[path = "support/reference.rs"]
+mod reference;
 
 use image::RgbaImage;
-use std::path::PathBuf;
 use wobble::platform::headless::{flip_compare, Headless};
 use wobble::render::ShadowMode;
 use wobble::scene::load_scene;
 
-/// Thresholds on FLIP: captures on the same driver match to within rounding, so a mean above
-/// `mean` or a 99th percentile above `p99` means the picture changed.
+/// Thresholds on FLIP (mean, 99th percentile).
 struct Threshold {
     mean: f32,
     p99: f32,
 }
 
 const STRICT: Threshold = Threshold {
-    mean: 0.01,
-    p99: 0.2,
+    mean: reference::STRICT_MEAN,
+    p99: reference::STRICT_P99,
 };
-
-fn reference_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/reference")
-}
 
 /// `scene` after `steps` fixed steps, drawn with `mode` shadows.
 fn capture(scene: &str, steps: u32, (width, height): (u32, u32), mode: ShadowMode) -> RgbaImage {
@@ -51,39 +45,7 @@ fn check_mode(
     mode: ShadowMode,
 ) -> RgbaImage {
     let actual = capture(scene, steps, size, mode);
-    let dir = reference_dir();
-    let reference_path = dir.join(format!("{name}.png"));
-    if std::env::var_os("WOBBLE_UPDATE_REFERENCES").is_some() {
-        actual
-            .save(&reference_path)
-            .unwrap_or_else(|e| panic!("{}: {e}", reference_path.display()));
-        return actual;
-    }
-    let reference = image::open(&reference_path)
-        .unwrap_or_else(|e| {
-            panic!(
-                "{}: {e} (WOBBLE_UPDATE_REFERENCES=1 creates it)",
-                reference_path.display()
-            )
-        })
-        .to_rgba8();
-    let report = flip_compare(&reference, &actual).unwrap_or_else(|e| panic!("{name}: {e}"));
-    if report.mean > threshold.mean || report.p99 > threshold.p99 {
-        let actual_path = dir.join(format!("{name}.actual.png"));
-        let diff_path = dir.join(format!("{name}.diff.png"));
-        let saved = actual
-            .save(&actual_path)
-            .and_then(|()| report.diff.save(&diff_path));
-        panic!(
-            "{name}: FLIP mean {:.4} (limit {}), p99 {:.4} (limit {}); wrote {} and {} ({saved:?})",
-            report.mean,
-            threshold.mean,
-            report.p99,
-            threshold.p99,
-            actual_path.display(),
-            diff_path.display()
-        );
-    }
+    reference::check_within(name, &actual, threshold.mean, threshold.p99);
     actual
 }
 

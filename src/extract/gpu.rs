@@ -14,6 +14,14 @@ pub struct GpuGlobals {
     pub sky: [f32; 4],
     /// Linear ground ambient; w unused.
     pub ground: [f32; 4],
+    /// Inverse of `clip_from_world`: the sky's view rays.
+    pub world_from_clip: [[f32; 4]; 4],
+    /// Sky radiance straight up; w unused.
+    pub zenith: [f32; 4],
+    /// Sky radiance at the horizon, also the fog's; w: fog density per metre.
+    pub horizon: [f32; 4],
+    /// Direction towards the sun; w: 1 where the sky draws its glow.
+    pub sun: [f32; 4],
 }
 
 /// Bytes between lights in the light uniform buffer: the dynamic-offset alignment WebGPU
@@ -55,7 +63,7 @@ mod tests {
     #[test]
     fn layouts_match_the_wgsl_structs() {
         // WGSL: mat4x4 (64) + 3 x vec4 (48); uniform structs round to 16.
-        assert_eq!(std::mem::size_of::<GpuGlobals>(), 112);
+        assert_eq!(std::mem::size_of::<GpuGlobals>(), 224);
         // Light: 3 x vec4 used, padded to one dynamic-offset stride.
         assert_eq!(std::mem::size_of::<GpuLight>() as u64, LIGHT_UNIFORM_STRIDE);
         // Vertex attributes: 4 + 3 + 1 + 1 vec4s.

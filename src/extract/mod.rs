@@ -96,6 +96,12 @@ pub struct ExtractedAmbient {
     pub sky: Vec3,
     /// Linear ground ambient.
     pub ground: Vec3,
+    /// Sky radiance straight up (pre tone mapping).
+    pub zenith: Vec3,
+    /// Sky radiance at the horizon and the fog's colour.
+    pub horizon: Vec3,
+    /// Fog per metre (0: none).
+    pub fog_density: f32,
 }
 
 /// Everything one frame draws. Reused between frames: extraction clears and refills it.
@@ -161,6 +167,9 @@ impl Default for ExtractedFrame {
             ambient: ExtractedAmbient {
                 sky: Vec3::ZERO,
                 ground: Vec3::ZERO,
+                zenith: Vec3::ZERO,
+                horizon: Vec3::ZERO,
+                fog_density: 0.0,
             },
             lights: Vec::new(),
             instances: Vec::new(),
@@ -169,6 +178,13 @@ impl Default for ExtractedFrame {
             terrain: None,
         }
     }
+}
+
+/// The radiance that tone-maps to the linear colour `shown` (the inverse of `tone_map`), so a
+/// scene's sky colours are the colours the viewer sees.
+pub fn displayed_radiance(shown: Vec3) -> Vec3 {
+    let f = |v: f32| -(1.0 - v.clamp(0.0, 0.99)).ln();
+    Vec3::new(f(shown.x), f(shown.y), f(shown.z))
 }
 
 /// sRGB (as written in scene files) to linear.
@@ -192,9 +208,26 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
         eye: cam.eye(),
     };
     let amb = &scene.ambient;
+    let sky = srgb_to_linear(amb.sky) * amb.intensity;
+    let (zenith, horizon, fog_density) = match &scene.sky {
+        Some(s) => (
+            displayed_radiance(srgb_to_linear(s.zenith)),
+            displayed_radiance(srgb_to_linear(s.horizon)),
+            s.fog_density,
+        ),
+        // The old flat background overhead, paler towards the horizon.
+        None => {
+            // What the tone mapping shows for it (`render::tone_map`).
+            let shown = Vec3::ONE - (-sky).exp();
+            (sky, displayed_radiance(shown.lerp(Vec3::ONE, 0.35)), 0.0)
+        }
+    };
     out.ambient = ExtractedAmbient {
-        sky: srgb_to_linear(amb.sky) * amb.intensity,
+        sky,
         ground: srgb_to_linear(amb.ground) * amb.intensity,
+        zenith,
+        horizon,
+        fog_density,
     };
     out.lights.clear();
     let sun = &scene.sun;
@@ -361,6 +394,20 @@ impl ExtractedFrame {
             eye: self.camera.eye.extend(1.0).to_array(),
             sky: self.ambient.sky.extend(0.0).to_array(),
             ground: self.ambient.ground.extend(0.0).to_array(),
+            world_from_clip: self.camera.clip_from_world.inverse().to_cols_array_2d(),
+            zenith: self.ambient.zenith.extend(0.0).to_array(),
+            horizon: self
+                .ambient
+                .horizon
+                .extend(self.ambient.fog_density)
+                .to_array(),
+            sun: match self.lights.first() {
+                Some(ExtractedLight {
+                    kind: LightKind::Directional { to_light },
+                    radiance,
+                }) if radiance.max_element() > 0.0 => to_light.extend(1.0).to_array(),
+                _ => [0.0, 1.0, 0.0, 0.0],
+            },
         }
     }
 }

@@ -25,5 +25,5 @@ pub use mesh::{GpuVertex, MeshData};
 pub use passes::{FramePass, PassStats};
 pub use renderer::{tone_map, Renderer, MAX_LIGHTS};
 pub use shadow_map::ShadowMode;
-pub use targets::{DEPTH_FORMAT, HDR_FORMAT};
+pub use targets::{DEPTH_FORMAT, HDR_FORMAT, SAMPLES};
 pub use timer::PassTimer;

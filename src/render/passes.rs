@@ -1,7 +1,7 @@
 //! The passes of a frame, in order, and what each frame drew or skipped.
 
 /// One render pass of a frame. The order of a frame is: `Ambient`, then `Light(i)` for each
-/// light that can light something visible, then `Tonemap`.
+/// light that can light something visible, then `Overlay` and `Tonemap`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FramePass {
     /// Depth and ambient light for every surface.
@@ -10,6 +10,8 @@ pub enum FramePass {
     ShadowMap,
     /// Shadow volumes of light i into the stencil, then light i added where unshadowed.
     Light(usize),
+    /// Debug lines over the scene, then the samples resolved to one per pixel.
+    Overlay,
     /// HDR to the output target.
     Tonemap,
 }
@@ -25,6 +27,7 @@ impl FramePass {
             Self::Ambient => "ambient",
             Self::ShadowMap => "shadow map",
             Self::Light(i) => LIGHT_LABELS.get(i).copied().unwrap_or("light"),
+            Self::Overlay => "overlay",
             Self::Tonemap => "tonemap",
         }
     }

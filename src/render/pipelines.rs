@@ -4,7 +4,7 @@
 use super::deform::DeformVertex;
 use super::mesh::GpuVertex;
 use super::shaders;
-use super::targets::{DEPTH_FORMAT, HDR_FORMAT};
+use super::targets::{DEPTH_FORMAT, HDR_FORMAT, SAMPLES};
 use crate::extract::GpuInstance;
 
 /// Every pipeline a frame uses.
@@ -17,6 +17,8 @@ pub struct Pipelines {
     pub light: wgpu::RenderPipeline,
     /// HDR to output.
     pub tonemap: wgpu::RenderPipeline,
+    /// The sky where no surface was drawn.
+    pub sky: wgpu::RenderPipeline,
     /// The same three passes for deforming bodies (their own vertex format).
     pub deform_ambient: wgpu::RenderPipeline,
     /// Deforming bodies' shadow volumes.
@@ -86,6 +88,14 @@ struct SceneDesc<'a> {
     color: Option<wgpu::ColorTargetState>,
 }
 
+/// Every pipeline drawing into the scene targets renders at their sample count.
+pub(super) fn scene_multisample() -> wgpu::MultisampleState {
+    wgpu::MultisampleState {
+        count: SAMPLES,
+        ..Default::default()
+    }
+}
+
 fn scene_pipeline(device: &wgpu::Device, d: SceneDesc<'_>) -> wgpu::RenderPipeline {
     let buffers = vertex_buffers(d.deform);
     let targets = [d.color];
@@ -110,7 +120,7 @@ fn scene_pipeline(device: &wgpu::Device, d: SceneDesc<'_>) -> wgpu::RenderPipeli
             stencil: d.stencil,
             bias: wgpu::DepthBiasState::default(),
         }),
-        multisample: wgpu::MultisampleState::default(),
+        multisample: scene_multisample(),
         fragment: Some(wgpu::FragmentState {
             module: d.module,
             entry_point: Some("fs_main"),
@@ -233,7 +243,9 @@ impl Pipelines {
         let (volume, deform_volume) = both(volume_desc, "deform shadow volumes");
         let (light, deform_light) = both(light_desc, "deform light");
         let tonemap = tonemap_pipeline(device, tonemap_layout, output_format);
+        let sky = sky_pipeline(device, &layout);
         Self {
+            sky,
             ambient,
             volume,
             light,
@@ -243,6 +255,42 @@ impl Pipelines {
             deform_light,
         }
     }
+}
+
+fn sky_pipeline(device: &wgpu::Device, layout: &wgpu::PipelineLayout) -> wgpu::RenderPipeline {
+    let module = shaders::scene_module(device, "sky.wgsl", shaders::SKY);
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("sky"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(false),
+            // The sky sits at depth 1: only still-cleared samples pass.
+            depth_compare: Some(wgpu::CompareFunction::LessEqual),
+            stencil: wgpu::StencilState::default(),
+            bias: wgpu::DepthBiasState::default(),
+        }),
+        multisample: scene_multisample(),
+        fragment: Some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: HDR_FORMAT,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }
 
 fn tonemap_pipeline(

@@ -284,6 +284,7 @@ impl Renderer {
                 scissor,
             );
         }
+        self.overlay_pass(&mut encoder, &targets);
         self.tonemap_pass(&mut encoder, &targets, target);
         if let Some(t) = &self.timer {
             t.resolve(&mut encoder);
@@ -310,6 +311,8 @@ impl Renderer {
             begin_scene_pass(encoder, targets, FramePass::Ambient, Some(clear), true, ts);
         pass.set_bind_group(0, &self.scene_bind_group, &[0]);
         self.draw_surfaces(&mut pass, false);
+        pass.set_pipeline(&self.pipelines.sky);
+        pass.draw(0..3, 0..1);
         self.stats.passes += 1;
     }
 
@@ -416,6 +419,36 @@ impl Renderer {
                 self.stats.volumes_culled += 1;
             }
         }
+    }
+
+    /// Resolves the scene's samples (the debug lines will draw here first).
+    fn overlay_pass(&mut self, encoder: &mut wgpu::CommandEncoder, targets: &FrameTargets) {
+        let timestamp_writes = self.timestamps(FramePass::Overlay);
+        let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(FramePass::Overlay.label()),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &targets.hdr,
+                depth_slice: None,
+                resolve_target: Some(&targets.resolved),
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Discard,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &targets.depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        drop(pass);
+        self.stats.passes += 1;
     }
 
     fn tonemap_pass(
@@ -574,7 +607,11 @@ impl Renderer {
                     [0.0, 0.0, 1.0, c.z],
                 ],
                 albedo: body.albedo.extend(1.0).to_array(),
-                material: [0.0, 0.25, mode, 0.0],
+                // Jelly (a closed body) is glossier and gets the jelly shading; cloth is matte.
+                material: match body.two_sided {
+                    true => [0.0, 0.25, mode, 0.0],
+                    false => [0.0, 0.6, mode, 1.0],
+                },
             });
         }
     }

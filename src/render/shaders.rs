@@ -11,6 +11,8 @@ pub const LIGHT: &str = include_str!("../../shaders/light.wgsl");
 pub const SHADOW_VOLUME: &str = include_str!("../../shaders/shadow_volume.wgsl");
 /// Shadow-map depth from a light.
 pub const SHADOW_MAP: &str = include_str!("../../shaders/shadow_map.wgsl");
+/// The sky behind every surface.
+pub const SKY: &str = include_str!("../../shaders/sky.wgsl");
 /// HDR to output.
 pub const TONEMAP: &str = include_str!("../../shaders/tonemap.wgsl");
 

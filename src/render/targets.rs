@@ -6,13 +6,21 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24PlusSt
 /// Linear light accumulates here (lights add up past 1) before tone mapping.
 pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
+/// Samples per pixel of the scene targets. Depth and stencil are per sample too, so shadow
+/// volumes stay exact at every sample and only edges are blended. WebGPU guarantees 4x for
+/// both formats.
+pub const SAMPLES: u32 = 4;
+
 /// The depth-stencil and HDR targets of one output size.
 pub struct FrameTargets {
-    /// Depth-stencil view.
+    /// Depth-stencil view (multisampled).
     pub depth: wgpu::TextureView,
-    /// HDR colour view.
+    /// HDR colour view (multisampled).
     pub hdr: wgpu::TextureView,
-    /// Binds `hdr` for the tone-mapping pass.
+    /// `hdr` resolved to one sample per pixel, for tone mapping. Resolving, not reading the
+    /// samples, because WebGL2 cannot sample a multisampled texture.
+    pub resolved: wgpu::TextureView,
+    /// Binds `resolved` for the tone-mapping pass.
     pub tonemap_bind_group: wgpu::BindGroup,
     /// Size in pixels.
     pub size: (u32, u32),
@@ -23,6 +31,7 @@ fn target(
     label: &str,
     (width, height): (u32, u32),
     format: wgpu::TextureFormat,
+    samples: u32,
     usage: wgpu::TextureUsages,
 ) -> wgpu::TextureView {
     device
@@ -34,7 +43,7 @@ fn target(
                 depth_or_array_layers: 1,
             },
             mip_level_count: 1,
-            sample_count: 1,
+            sample_count: samples,
             dimension: wgpu::TextureDimension::D2,
             format,
             usage,
@@ -55,6 +64,7 @@ impl FrameTargets {
             "depth-stencil",
             size,
             DEPTH_FORMAT,
+            SAMPLES,
             wgpu::TextureUsages::RENDER_ATTACHMENT,
         );
         let hdr = target(
@@ -62,6 +72,15 @@ impl FrameTargets {
             "hdr",
             size,
             HDR_FORMAT,
+            SAMPLES,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        );
+        let resolved = target(
+            device,
+            "hdr resolved",
+            size,
+            HDR_FORMAT,
+            1,
             wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
         );
         let tonemap_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -69,12 +88,13 @@ impl FrameTargets {
             layout: tonemap_layout,
             entries: &[wgpu::BindGroupEntry {
                 binding: 0,
-                resource: wgpu::BindingResource::TextureView(&hdr),
+                resource: wgpu::BindingResource::TextureView(&resolved),
             }],
         });
         Self {
             depth,
             hdr,
+            resolved,
             tonemap_bind_group,
             size,
         }

@@ -18,6 +18,10 @@ pub struct SceneDesc {
     pub point_lights: Vec<PointLightDesc>,
     /// Hemisphere ambient light.
     pub ambient: AmbientDesc,
+    /// The sky's gradient and the distance fog; without it, the sky fades from the ambient
+    /// sky colour overhead to a paler horizon and there is no fog.
+    #[serde(default)]
+    pub sky: Option<SkyDesc>,
     /// The ground plane.
     pub ground: GroundDesc,
     /// Simulation settings.
@@ -217,6 +221,19 @@ pub struct AmbientDesc {
     pub ground: [f32; 3],
     /// Multiplier on both.
     pub intensity: f32,
+}
+
+/// The background sky and the fog that fades distant surfaces into its horizon.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SkyDesc {
+    /// sRGB colour seen straight up.
+    pub zenith: [f32; 3],
+    /// sRGB colour seen at the horizon (also the fog's colour).
+    pub horizon: [f32; 3],
+    /// Fog per metre: a surface d metres away keeps exp(-fog_density * d) of its own light.
+    #[serde(default)]
+    pub fog_density: f32,
 }
 
 /// A square checkered ground plane at y = 0.

@@ -171,6 +171,12 @@ impl Validator<'_> {
         self.colour("ambient.sky", &s.ambient.sky)?;
         self.colour("ambient.ground", &s.ambient.ground)?;
         self.finite("ambient.intensity", &[s.ambient.intensity])?;
+        if let Some(sky) = &s.sky {
+            self.colour("sky.zenith", &sky.zenith)?;
+            self.colour("sky.horizon", &sky.horizon)?;
+            self.finite("sky.fog_density", &[sky.fog_density])?;
+            self.within("sky.fog_density", sky.fog_density, 0.0..=1.0)?;
+        }
         self.positive("ground.half_size", s.ground.half_size)?;
         self.colour("ground.color", &s.ground.color)?;
         self.finite("ground.tile", &[s.ground.tile])?;

@@ -11,7 +11,8 @@ mod terrain;
 pub use builtin::BUILTIN_SCENES;
 pub use desc::{
     AmbientDesc, BoxDesc, CameraDesc, ClothSheetDesc, DropperDesc, GroundDesc, HillDesc, JellyDesc,
-    JellyShape, NormalMode, PointLightDesc, SceneDesc, SphereDesc, SunDesc, TerrainDesc, WorldDesc,
+    JellyShape, NormalMode, PointLightDesc, SceneDesc, SkyDesc, SphereDesc, SunDesc, TerrainDesc,
+    WorldDesc,
 };
 pub use error::SceneError;
 pub use load::{load_scene, parse_scene};

@@ -1,0 +1,308 @@
+//! Screenshot tests of the look: multisampled edges (silhouettes and stencil shadow edges),
+//! the sky gradient, distance fog, the jelly's rim, and the level's flag without dark specks.
+//! Each asserts a measured property of the capture, not only its likeness to a reference.
+
+#[path = "support/reference.rs"]
+mod reference;
+
+use image::RgbaImage;
+use wobble::platform::headless::Headless;
+use wobble::scene::{load_scene, parse_scene, CameraMode, SceneDesc};
+
+fn capture(scene: SceneDesc, steps: u32, (width, height): (u32, u32)) -> RgbaImage {
+    let mut headless =
+        Headless::new().unwrap_or_else(|e| panic!("screenshot tests need a GPU adapter: {e}"));
+    headless
+        .render_scene(scene, steps, width, height)
+        .unwrap_or_else(|e| panic!("capture failed: {e}"))
+}
+
+fn scene(json: &str) -> SceneDesc {
+    parse_scene("test scene", json).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn luma(image: &RgbaImage, x: u32, y: u32) -> f32 {
+    let p = image.get_pixel(x, y).0;
+    0.299 * f32::from(p[0]) + 0.587 * f32::from(p[1]) + 0.114 * f32::from(p[2])
+}
+
+fn rgb(image: &RgbaImage, x: u32, y: u32) -> [f32; 3] {
+    let p = image.get_pixel(x, y).0;
+    [f32::from(p[0]), f32::from(p[1]), f32::from(p[2])]
+}
+
+fn distance(a: [f32; 3], b: [f32; 3]) -> f32 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f32>()
+        .sqrt()
+}
+
+/// (blended, stepped) edge crossings along rows and columns: a strong contrast over two
+/// pixels is blended when the pixel between lies clearly between its neighbours, stepped when
+/// it equals one of them. One sample per pixel gives only stepped crossings.
+fn edge_crossings(image: &RgbaImage) -> (usize, usize) {
+    let (w, h) = image.dimensions();
+    let (mut blended, mut stepped) = (0, 0);
+    let mut look = |a: f32, m: f32, b: f32| {
+        if (a - b).abs() > 40.0 {
+            let between = (a.min(b) + 4.0..a.max(b) - 4.0).contains(&m);
+            match between {
+                true => blended += 1,
+                false => stepped += 1,
+            }
+        }
+    };
+    for y in 1..h - 1 {
+        for x in 1..w - 1 {
+            look(
+                luma(image, x - 1, y),
+                luma(image, x, y),
+                luma(image, x + 1, y),
+            );
+            look(
+                luma(image, x, y - 1),
+                luma(image, x, y),
+                luma(image, x, y + 1),
+            );
+        }
+    }
+    (blended, stepped)
+}
+
+#[test]
+fn silhouettes_are_multisampled() {
+    // A dark box against a bright plain ground, no shadows in view.
+    let image = capture(
+        scene(
+            r#"{ "name": "msaa-silhouette",
+            "camera": { "eye": [0.0, 4.0, 3.0], "target": [0.0, 0.0, 0.0], "fov_y_degrees": 40.0 },
+            "sun": { "direction": [0.0, -1.0, 0.0], "color": [1, 1, 1], "intensity": 0.0 },
+            "ambient": { "sky": [1, 1, 1], "ground": [1, 1, 1], "intensity": 1.0 },
+            "ground": { "half_size": 30.0, "color": [0.9, 0.9, 0.9], "tile": 0.0 },
+            "boxes": [ { "centre": [0, 0.3, 0], "half_extents": [0.6, 0.3, 0.6], "yaw_degrees": 23.0,
+                         "color": [0.05, 0.05, 0.05] } ] }"#,
+        ),
+        0,
+        (240, 160),
+    );
+    let (blended, stepped) = edge_crossings(&image);
+    let share = blended as f32 / (blended + stepped).max(1) as f32;
+    println!("silhouette crossings: {blended} blended, {stepped} stepped ({share:.2})");
+    assert!(blended + stepped > 200, "the box's edges are in view");
+    assert!(
+        share > 0.3,
+        "only {share:.2} of the silhouette crossings are blended"
+    );
+}
+
+#[test]
+fn stencil_shadow_edges_are_multisampled() {
+    // Looking straight down at a plain ground; the only edges are the shadow of a box high
+    // above and behind the camera, so this measures the stencil test per sample.
+    let image = capture(
+        scene(
+            r#"{ "name": "msaa-shadow",
+            "camera": { "eye": [0.0, 3.0, 0.01], "target": [0.0, 0.0, 0.0], "fov_y_degrees": 50.0 },
+            "sun": { "direction": [0.0, -1.0, 0.0], "color": [1, 1, 1], "intensity": 3.0 },
+            "ambient": { "sky": [1, 1, 1], "ground": [1, 1, 1], "intensity": 0.05 },
+            "ground": { "half_size": 30.0, "color": [0.8, 0.8, 0.8], "tile": 0.0 },
+            "boxes": [ { "centre": [0, 6.0, 0], "half_extents": [0.5, 0.05, 0.5], "yaw_degrees": 23.0,
+                         "color": [0.5, 0.5, 0.5] } ] }"#,
+        ),
+        0,
+        (200, 200),
+    );
+    let (blended, stepped) = edge_crossings(&image);
+    let share = blended as f32 / (blended + stepped).max(1) as f32;
+    println!("shadow crossings: {blended} blended, {stepped} stepped ({share:.2})");
+    assert!(blended + stepped > 100, "the shadow's edges are in view");
+    assert!(
+        share > 0.3,
+        "only {share:.2} of the shadow edge crossings are blended"
+    );
+}
+
+const SKY_SCENE: &str = r#"{ "name": "sky",
+    "camera": { "eye": [0.0, 1.0, 6.0], "target": [0.0, 2.2, 0.0], "fov_y_degrees": 60.0 },
+    "sun": { "direction": [0.3, -0.5, 1.0], "color": [1, 1, 1], "intensity": 2.0 },
+    "ambient": { "sky": [0.5, 0.6, 0.8], "ground": [0.3, 0.3, 0.3], "intensity": 0.4 },
+    "sky": { "zenith": [0.2, 0.4, 0.85], "horizon": [0.85, 0.88, 0.9], "fog_density": FOG },
+    "ground": { "half_size": 200.0, "color": [0.4, 0.5, 0.35], "tile": 0.0 },
+    "boxes": [ { "centre": [0, 1.0, -40.0], "half_extents": [3.0, 1.0, 0.5], "color": [0.1, 0.1, 0.1] } ] }"#;
+
+fn sky_capture(fog: f32) -> RgbaImage {
+    capture(
+        scene(&SKY_SCENE.replace("FOG", &fog.to_string())),
+        0,
+        (160, 200),
+    )
+}
+
+#[test]
+fn sky_fades_from_the_horizon_to_the_zenith() {
+    let image = sky_capture(0.0);
+    let horizon = [0.85f32, 0.88, 0.9].map(|c| c * 255.0);
+    let top = rgb(&image, 10, 0);
+    // The lowest sky row, just above the far ground's edge (found by scanning up).
+    let x = 10;
+    let edge = (0..image.height())
+        .rev()
+        .find(|&y| distance(rgb(&image, x, y), horizon) < 30.0)
+        .expect("the horizon is in view");
+    let low = rgb(&image, x, edge);
+    println!("top {top:?}, horizon row {edge} {low:?}");
+    // The top row looks 41 degrees up: well on the way to the deep blue zenith.
+    let blueness = |c: [f32; 3]| c[2] - c[0];
+    assert!(
+        blueness(top) > blueness(low) + 30.0,
+        "bluer towards the zenith"
+    );
+    assert!(
+        luma(&image, x, 0) < luma(&image, x, edge) - 20.0,
+        "darker towards the zenith"
+    );
+    // A smooth gradient: no jump between neighbouring rows.
+    for y in 1..edge {
+        let jump = (luma(&image, x, y) - luma(&image, x, y - 1)).abs();
+        assert!(
+            jump < 6.0,
+            "sky jumps by {jump} between rows {} and {y}",
+            y - 1
+        );
+    }
+}
+
+#[test]
+fn fog_fades_far_surfaces_into_the_horizon() {
+    let (clear, foggy) = (sky_capture(0.0), sky_capture(0.04));
+    let horizon = [0.85f32, 0.88, 0.9].map(|c| c * 255.0);
+    // The far wall: the darkest pixel of the clear capture's middle column; the near ground:
+    // the bottom row, 3 m away.
+    let x = clear.width() / 2;
+    let far_y = (0..clear.height())
+        .min_by(|&a, &b| luma(&clear, x, a).total_cmp(&luma(&clear, x, b)))
+        .expect("rows");
+    let near_y = clear.height() - 1;
+    let far = |i: &RgbaImage| distance(rgb(i, x, far_y), horizon);
+    let near = |i: &RgbaImage| distance(rgb(i, x, near_y), horizon);
+    println!(
+        "far wall: {:.0} -> {:.0} from the horizon colour; near ground {:.0} -> {:.0}",
+        far(&clear),
+        far(&foggy),
+        near(&clear),
+        near(&foggy)
+    );
+    assert!(far(&clear) > 100.0, "the wall is dark without fog");
+    // exp(-0.04 * 46 m) keeps 16 % of the wall's own light, exp(-0.04 * 3 m) 89 % of the
+    // ground's.
+    assert!(far(&foggy) < 0.25 * far(&clear), "fog hides the far wall");
+    assert!(
+        near(&foggy) > 0.6 * near(&clear),
+        "fog barely touches the near ground"
+    );
+}
+
+#[test]
+fn jelly_has_a_bright_rim_where_a_plain_sphere_has_none() {
+    // A static sphere (left) and a jelly ball (right) of the same colour, ambient light only,
+    // seen level with their centres: the jelly's limbs reflect the sky (Fresnel).
+    let json = r#"{ "name": "rim",
+        "camera": { "eye": [0.0, 1.0, 5.0], "target": [0.0, 1.0, 0.0], "fov_y_degrees": 30.0 },
+        "sun": { "direction": [0.0, -1.0, 0.0], "color": [1, 1, 1], "intensity": 0.0 },
+        "ambient": { "sky": [0.7, 0.8, 1.0], "ground": [0.7, 0.8, 1.0], "intensity": 0.8 },
+        "sky": { "zenith": [0.6, 0.7, 0.9], "horizon": [0.9, 0.92, 0.95] },
+        "world": { "gravity": [0.0, 0.0, 0.0], "fixed_dt": 0.008333 },
+        "ground": { "half_size": 30.0, "color": [0.5, 0.5, 0.5], "tile": 0.0 },
+        "spheres": [ { "centre": [-0.7, 1.0, 0.0], "radius": 0.5, "color": [0.8, 0.2, 0.3] } ],
+        "jellies": [ { "shape": "ball", "centre": [0.7, 1.0, 0.0], "size": 1.0,
+                       "color": [0.8, 0.2, 0.3], "normals": "smooth" } ] }"#;
+    let image = capture(scene(json), 0, (320, 160));
+    let (w, h) = image.dimensions();
+    let y = h / 2;
+    // Along the middle row of each ball: its centre pixel and its brightest pixel near a limb.
+    let ball = |from: u32, to: u32| {
+        let inside: Vec<u32> = (from..to)
+            .filter(|&x| {
+                let [r, g, _] = rgb(&image, x, y);
+                r > g + 30.0
+            })
+            .collect();
+        let (first, last) = (inside[0], inside[inside.len() - 1]);
+        let centre = luma(&image, (first + last) / 2, y);
+        let limb = (first..first + 3)
+            .chain(last - 2..=last)
+            .map(|x| luma(&image, x, y))
+            .fold(0.0, f32::max);
+        (centre, limb)
+    };
+    let (plain_centre, plain_limb) = ball(0, w / 2);
+    let (jelly_centre, jelly_limb) = ball(w / 2, w);
+    println!("plain: centre {plain_centre:.0}, limb {plain_limb:.0}; jelly: centre {jelly_centre:.0}, limb {jelly_limb:.0}");
+    assert!(
+        plain_limb < plain_centre + 10.0,
+        "a plain sphere has no rim"
+    );
+    assert!(
+        jelly_limb > jelly_centre + 25.0,
+        "the jelly's limb is brighter than its centre"
+    );
+}
+
+/// The level with the orbit camera at `eye` looking at `target`, and the sun as its only light.
+fn level_view(eye: [f32; 3], target: [f32; 3]) -> SceneDesc {
+    let mut level = load_scene("level").unwrap_or_else(|e| panic!("{e}"));
+    level.camera.eye = eye;
+    level.camera.target = target;
+    level.camera.fov_y_degrees = 40.0;
+    level.camera.mode = Some(CameraMode::Orbit);
+    level.point_lights.clear();
+    level
+}
+
+#[test]
+fn the_flag_has_no_dark_specks() {
+    // The lower half of the flag after 4 s, in the sun. Its sheet is made of 10 cm triangles
+    // whose wrinkles used to shadow their neighbours one triangle at a time.
+    let image = capture(
+        level_view([0.0, 0.9, 4.2], [-0.2, 0.6, 2.6]),
+        480,
+        (480, 300),
+    );
+    let mut red: Vec<f32> = Vec::new();
+    for (x, y, p) in image.enumerate_pixels() {
+        let [r, g, b, _] = p.0.map(f32::from);
+        // The flag's red, away from its hem and the post's shadow.
+        if r > 1.6 * g && r > 1.4 * b && (40..420).contains(&x) && y < 218 {
+            red.push(luma(&image, x, y));
+        }
+    }
+    red.sort_by(f32::total_cmp);
+    let median = red[red.len() / 2];
+    let specks = red.iter().filter(|&&l| l < 0.6 * median).count();
+    let share = specks as f32 / red.len() as f32;
+    println!(
+        "flag: {} pixels, median luma {median:.0}, {specks} dark ({share:.4})",
+        red.len()
+    );
+    assert!(red.len() > 40_000, "the flag fills the view");
+    // Measured: 0.0070 with the volume starting on the sheet, 0.0034 with the 6 cm offset (one
+    // triangle of a deeper fold stays dark).
+    assert!(
+        share < 0.005,
+        "{specks} dark speck pixels on the flag ({share:.4})"
+    );
+    reference::check("look-flag", &image);
+}
+
+#[test]
+fn the_tablecloth_drapes_over_the_boulder() {
+    // Its physics is checked in game_level.rs; this is what it looks like after 4 s.
+    let image = capture(
+        level_view([-0.6, 2.6, -0.6], [-2.5, 1.3, -3.0]),
+        480,
+        (320, 200),
+    );
+    reference::check("look-boulder", &image);
+}
