@@ -6,6 +6,7 @@
 mod reference;
 
 use image::RgbaImage;
+use wobble::extract::Overlays;
 use wobble::platform::headless::Headless;
 use wobble::scene::{load_scene, parse_scene, CameraMode, SceneDesc};
 
@@ -305,4 +306,49 @@ fn the_tablecloth_drapes_over_the_boulder() {
         (320, 200),
     );
     reference::check("look-boulder", &image);
+}
+
+fn capture_with(scene_name: &str, steps: u32, overlays: Overlays) -> RgbaImage {
+    let scene = load_scene(scene_name).unwrap_or_else(|e| panic!("{e}"));
+    let mut headless =
+        Headless::new().unwrap_or_else(|e| panic!("screenshot tests need a GPU adapter: {e}"));
+    headless.set_overlays(overlays);
+    headless
+        .render_scene(scene, steps, 320, 180)
+        .unwrap_or_else(|e| panic!("capture failed: {e}"))
+}
+
+#[test]
+fn each_debug_overlay_draws_lines_of_its_own_colour() {
+    // The jelly scene after 1 s: a cube and a ball resting on the ground, a cloth on a sphere.
+    let plain = capture_with("jelly", 120, Overlays::default());
+    let hue: [(&str, fn([f32; 3]) -> bool); 4] = [
+        ("springs", |[r, g, b]| r > 200.0 && g > 200.0 && b > 200.0),
+        ("normals", |[r, g, b]| r > 170.0 && g > 150.0 && b < 0.6 * g),
+        ("quadtree", |[r, g, b]| {
+            g > 170.0 && g > 1.4 * r && g > 1.3 * b
+        }),
+        ("contacts", |[r, g, b]| {
+            r > 170.0 && b > 170.0 && g < 0.6 * r
+        }),
+    ];
+    for (name, matches) in hue {
+        let mut overlays = Overlays::default();
+        overlays.set(name, true).expect("a known overlay");
+        let image = capture_with("jelly", 120, overlays);
+        let (w, h) = image.dimensions();
+        let mut drawn = 0;
+        for y in 0..h {
+            for x in 0..w {
+                let (now, before) = (rgb(&image, x, y), rgb(&plain, x, y));
+                if distance(now, before) > 40.0 && matches(now) {
+                    drawn += 1;
+                }
+            }
+        }
+        println!("{name}: {drawn} pixels of its colour");
+        assert!(drawn > 50, "{name} drew only {drawn} pixels of its colour");
+    }
+    let all = capture_with("jelly", 120, Overlays::ALL);
+    reference::check("overlays-all", &all);
 }

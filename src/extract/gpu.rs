@@ -42,6 +42,16 @@ pub struct GpuLight {
     pub _pad: [[f32; 4]; 13],
 }
 
+/// One end of a debug line. Mirrored by `LineIn` in `shaders/lines.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq)]
+pub struct LineVertex {
+    /// World position, metres.
+    pub position: [f32; 3],
+    /// Linear radiance (bright: lines are tone-mapped like everything else).
+    pub color: [f32; 3],
+}
+
 /// Per-instance vertex data. Mirrored by `InstanceIn` in `shaders/common.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
@@ -52,7 +62,8 @@ pub struct GpuInstance {
     pub normal_from_local: [[f32; 4]; 3],
     /// Linear albedo; a unused (1).
     pub albedo: [f32; 4],
-    /// x: checker tile (0 = plain), y: specular strength, zw unused.
+    /// x: checker tile (0 = plain), y: specular strength, z: deforming normal mode, w: 1 for
+    /// jelly shading.
     pub material: [f32; 4],
 }
 

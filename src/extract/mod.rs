@@ -2,8 +2,10 @@
 //! The renderer reads only this; it never sees the simulation.
 
 mod gpu;
+mod overlays;
 
-pub use gpu::{GpuGlobals, GpuInstance, GpuLight, LIGHT_UNIFORM_STRIDE};
+pub use gpu::{GpuGlobals, GpuInstance, GpuLight, LineVertex, LIGHT_UNIFORM_STRIDE};
+pub use overlays::{extract_overlays, Overlays, MAX_OVERLAY_LINES};
 
 use crate::game::Game;
 use crate::scene::{NormalMode, TerrainGrid};
@@ -121,6 +123,10 @@ pub struct ExtractedFrame {
     pub deform_positions: Vec<Vec3>,
     /// The terrain, when the scene has one (it replaces the ground plane).
     pub terrain: Option<ExtractedTerrain>,
+    /// Debug overlay lines, two vertices each (empty unless an overlay is on).
+    pub lines: Vec<LineVertex>,
+    /// Per-vertex normals the normals overlay reuses between frames.
+    normal_scratch: Vec<Vec3>,
 }
 
 /// Heightfield terrain: static, so the renderer builds its mesh once per grid it is given.
@@ -176,6 +182,8 @@ impl Default for ExtractedFrame {
             deformables: Vec::new(),
             deform_positions: Vec::new(),
             terrain: None,
+            lines: Vec::new(),
+            normal_scratch: Vec::new(),
         }
     }
 }

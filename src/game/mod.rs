@@ -11,6 +11,7 @@ mod player;
 mod replay;
 mod spring_camera;
 mod surface;
+mod tuning;
 
 pub use balls::Ball;
 pub use bodies::{add_jelly, BodyError, Deformable};
@@ -22,6 +23,9 @@ pub use player::Player;
 pub use replay::{Replay, ReplayError, TraceRow};
 pub use spring_camera::SpringCamera;
 pub use surface::nearest_surface;
+pub use tuning::{
+    number_within as tuning_number, KindScale, Param, ParamKind, Tuning, CLOTH_KINDS, JELLY_KINDS,
+};
 
 use crate::physics::world::{World, WorldError};
 use crate::physics::{hash_vec3s, HASH_SEED};

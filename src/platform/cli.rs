@@ -1,14 +1,15 @@
 //! The native command line.
 
 use super::headless::{flip_compare, render_bench, BenchOptions, Headless, BENCH_SCENES};
+use crate::extract::Overlays;
 use crate::render::ShadowMode;
 use crate::scene::load_scene;
 use std::path::Path;
 
 const USAGE: &str = "usage:
   wobble screenshot --scene NAME|FILE.json --frames N --size WxH --out FILE.png
-                    [--shadows volumes|maps]
-      render the scene after N fixed steps, exactly as the page shows it
+                    [--shadows volumes|maps] [--overlays springs,normals,quadtree,contacts,camera|all]
+      render the scene after N fixed steps, exactly as the page shows it (with debug overlays)
   wobble compare --reference A.png --actual B.png [--diff D.png] [--max-mean X] [--max-p99 Y]
       FLIP-compare two images; prints mean and 99th percentile, fails above X or Y
   wobble lab [--quick] --out DIR
@@ -122,8 +123,11 @@ fn screenshot(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
     let (width, height) = parse_size(flags.require("size")?)?;
     let out = flags.require("out")?;
     let mode = shadow_mode(flags)?;
+    let overlays = Overlays::parse(flags.get("overlays").unwrap_or("none"))
+        .map_err(|e| format!("--overlays: {e}"))?;
     let mut headless = Headless::new().map_err(|e| e.to_string())?;
     headless.renderer_mut().set_shadow_mode(mode);
+    headless.set_overlays(overlays);
     let image = headless
         .render_scene(scene, steps, width, height)
         .map_err(|e| e.to_string())?;

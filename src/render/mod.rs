@@ -6,6 +6,7 @@ pub mod culling;
 mod deform;
 mod error;
 mod gpu_mesh;
+mod lines;
 mod mesh;
 pub mod normals;
 mod passes;

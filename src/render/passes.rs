@@ -54,4 +54,6 @@ pub struct PassStats {
     pub map_passes: u32,
     /// Caster draws into shadow maps.
     pub map_draws: u32,
+    /// Debug overlay lines drawn.
+    pub overlay_lines: u32,
 }

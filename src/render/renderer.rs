@@ -4,6 +4,7 @@
 use super::culling::{light_reaches, light_scissor, Frustum};
 use super::deform::DeformGpu;
 use super::gpu_mesh::{GpuMeshes, MESH_SLOTS};
+use super::lines::LineGpu;
 use super::passes::{FramePass, PassStats};
 use super::pipelines::Pipelines;
 use super::shadow_map::{ShadowMode, MAX_SHADOW_MATRICES};
@@ -67,6 +68,8 @@ pub struct Renderer {
     map_matrices: Vec<Mat4>,
     /// Per-pass GPU timing, when a benchmark asked for it.
     timer: Option<PassTimer>,
+    /// Debug overlay lines.
+    lines: LineGpu,
 }
 
 fn uniform_entry(binding: u32, dynamic: bool, size: u64) -> wgpu::BindGroupLayoutEntry {
@@ -139,6 +142,7 @@ impl Renderer {
             }],
         });
         let maps = ShadowMapGpu::new(device, &scene_layout);
+        let lines = LineGpu::new(device, &scene_layout);
         let pipelines = Pipelines::new(
             device,
             &scene_layout,
@@ -171,6 +175,7 @@ impl Renderer {
             maps,
             map_matrices: Vec::with_capacity(MAX_SHADOW_MATRICES),
             timer: None,
+            lines,
         }
     }
 
@@ -421,10 +426,10 @@ impl Renderer {
         }
     }
 
-    /// Resolves the scene's samples (the debug lines will draw here first).
+    /// Debug lines over the scene, then the samples resolved to one per pixel.
     fn overlay_pass(&mut self, encoder: &mut wgpu::CommandEncoder, targets: &FrameTargets) {
         let timestamp_writes = self.timestamps(FramePass::Overlay);
-        let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some(FramePass::Overlay.label()),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                 view: &targets.hdr,
@@ -447,7 +452,9 @@ impl Renderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        drop(pass);
+        pass.set_bind_group(0, &self.scene_bind_group, &[0]);
+        self.lines.draw(&mut pass);
+        self.stats.overlay_lines = self.lines.count();
         self.stats.passes += 1;
     }
 
@@ -509,6 +516,7 @@ impl Renderer {
             instances.all = start..self.instance_scratch.len() as u32;
         }
         self.upload_deformables(device, queue, frame);
+        self.lines.upload(device, queue, &frame.lines);
         self.upload_terrain(device, frame);
         if self.instance_scratch.len() > self.instance_capacity {
             self.instance_capacity = self.instance_scratch.len().next_power_of_two();

@@ -13,6 +13,8 @@ pub const SHADOW_VOLUME: &str = include_str!("../../shaders/shadow_volume.wgsl")
 pub const SHADOW_MAP: &str = include_str!("../../shaders/shadow_map.wgsl");
 /// The sky behind every surface.
 pub const SKY: &str = include_str!("../../shaders/sky.wgsl");
+/// Debug overlay lines.
+pub const LINES: &str = include_str!("../../shaders/lines.wgsl");
 /// HDR to output.
 pub const TONEMAP: &str = include_str!("../../shaders/tonemap.wgsl");
 

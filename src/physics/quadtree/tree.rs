@@ -153,6 +153,14 @@ impl Quadtree {
         self.levels.get(depth as usize).map(|l| l.cell_xz(p))
     }
 
+    /// The square of cell (x, z) at `depth`: its min corner (x, z) and side. `None` if `depth >
+    /// max_depth`.
+    pub fn cell_square(&self, depth: u8, x: u32, z: u32) -> Option<(Vec2, f32)> {
+        let side = 2.0 * *self.half_size.get(depth as usize)?;
+        let min = self.desc.centre - Vec2::splat(self.desc.half_width);
+        Some((min + Vec2::new(x as f32, z as f32) * side, side))
+    }
+
     /// Where an object is stored: `(depth, column x, row z)`.
     pub fn location(&self, id: ObjectId) -> Result<(u8, u32, u32), QuadtreeError> {
         let i = self.slots.live(id)?;

@@ -8,6 +8,7 @@
 mod ball;
 mod body;
 mod contact;
+mod debug;
 mod desc;
 mod geometry;
 mod narrow;

@@ -7,7 +7,7 @@ pub use bench::{render_bench, BenchOptions, BENCH_SCENES};
 pub use compare::{flip_compare, FlipReport};
 
 use crate::app::{App, LoopConfig};
-use crate::extract::ExtractedFrame;
+use crate::extract::{ExtractedFrame, Overlays};
 use crate::render::{GpuContext, RenderError, Renderer};
 use crate::scene::SceneDesc;
 
@@ -30,6 +30,7 @@ pub struct Headless {
     pub ctx: GpuContext,
     renderer: Renderer,
     frame: ExtractedFrame,
+    overlays: Overlays,
 }
 
 /// An RGBA8 image, sRGB-encoded, rows top to bottom.
@@ -44,12 +45,18 @@ impl Headless {
             ctx,
             renderer,
             frame: ExtractedFrame::default(),
+            overlays: Overlays::default(),
         })
     }
 
     /// The renderer, for settings such as the shadow mode.
     pub fn renderer_mut(&mut self) -> &mut Renderer {
         &mut self.renderer
+    }
+
+    /// Debug overlays for the scenes `render_scene` runs.
+    pub fn set_overlays(&mut self, overlays: Overlays) {
+        self.overlays = overlays;
     }
 
     /// Renders what `app` shows now at `width` x `height` and reads it back.
@@ -91,6 +98,7 @@ impl Headless {
     ) -> Result<Rgba, RenderError> {
         let mut app = App::new(scene, LoopConfig::default())
             .map_err(|e| RenderError::Scene(e.to_string()))?;
+        app.set_overlays(self.overlays);
         app.step(steps);
         self.capture(&app, width, height)
     }

@@ -4,8 +4,10 @@
 //! steps per frame is capped, so a stalled tab never makes the simulation explode or spiral.
 //! The same scene and step count always give the same state, in the page and natively.
 
-use crate::extract::{extract_frame, ExtractedFrame};
-use crate::game::{BodyError, Game, InputState};
+mod settings;
+
+use crate::extract::{extract_frame, extract_overlays, ExtractedFrame, Overlays};
+use crate::game::{BodyError, Game, InputState, Tuning};
 use crate::scene::SceneDesc;
 
 /// Frame-loop limits.
@@ -74,6 +76,9 @@ pub struct App {
     frames: u64,
     step_limit: Option<u64>,
     input: InputState,
+    overlays: Overlays,
+    tuning: Tuning,
+    paused: bool,
 }
 
 impl App {
@@ -88,6 +93,9 @@ impl App {
             frames: 0,
             step_limit: None,
             input: InputState::default(),
+            overlays: Overlays::default(),
+            tuning: Tuning::default(),
+            paused: false,
         })
     }
 
@@ -100,6 +108,10 @@ impl App {
     pub fn frame(&mut self, real_dt: f64, input: &InputState) -> u32 {
         self.input = input.sanitized();
         self.game.update(&self.input);
+        if self.paused {
+            self.frames += 1;
+            return 0;
+        }
         let due = self.clock.steps_for(real_dt);
         let allowed = match self.step_limit {
             Some(limit) => u64::from(due).min(limit.saturating_sub(self.steps)) as u32,
@@ -127,8 +139,12 @@ impl App {
 
     /// Starts the scene again from its description (R in the page): same bodies, same player,
     /// the step count back to 0.
+    /// The panel's settings (integrator, substeps, gravity, spring multipliers, the camera
+    /// spring) carry over.
     pub fn reset(&mut self) -> Result<(), BodyError> {
-        self.game = Game::new(self.game.scene.clone())?;
+        let fresh = Game::new(self.game.scene.clone())?;
+        let old = std::mem::replace(&mut self.game, fresh);
+        self.carry_settings(&old);
         self.steps = 0;
         Ok(())
     }
@@ -136,6 +152,17 @@ impl App {
     /// Copies what the renderer needs into `out`, reusing its buffers.
     pub fn extract(&self, aspect: f32, out: &mut ExtractedFrame) {
         extract_frame(&self.game, aspect, out);
+        extract_overlays(&self.game, self.overlays, out);
+    }
+
+    /// The debug overlays drawn from the next frame on.
+    pub fn set_overlays(&mut self, overlays: Overlays) {
+        self.overlays = overlays;
+    }
+
+    /// The debug overlays drawn.
+    pub fn overlays(&self) -> Overlays {
+        self.overlays
     }
 
     /// Fixed steps run so far.
@@ -155,7 +182,9 @@ impl App {
 
     /// Drops the scene's next batch of jelly cubes (see [`Game::drop_jellies`]).
     pub fn drop_jellies(&mut self) -> Result<u32, String> {
-        self.game.drop_jellies()
+        let added = self.game.drop_jellies()?;
+        self.tuning.apply(&mut self.game)?;
+        Ok(added)
     }
 
     /// The simulation state.

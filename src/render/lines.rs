@@ -1,0 +1,124 @@
+//! Debug overlay lines: two pipelines (hidden parts dimmed, visible parts full) over one
+//! vertex buffer that grows only when a frame has more lines than ever before.
+
+use super::pipelines::scene_multisample;
+use super::shaders;
+use super::targets::{DEPTH_FORMAT, HDR_FORMAT};
+use crate::extract::LineVertex;
+
+const LINE_ATTRIBUTES: [wgpu::VertexAttribute; 2] =
+    wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+
+/// The overlay's pipelines and vertices.
+pub struct LineGpu {
+    hidden: wgpu::RenderPipeline,
+    visible: wgpu::RenderPipeline,
+    buffer: Option<wgpu::Buffer>,
+    capacity: usize,
+    vertices: u32,
+}
+
+fn line_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    hidden: bool,
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(if hidden { "lines hidden" } else { "lines" }),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<LineVertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &LINE_ATTRIBUTES,
+            })],
+        },
+        primitive: wgpu::PrimitiveState {
+            topology: wgpu::PrimitiveTopology::LineList,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(false),
+            depth_compare: Some(match hidden {
+                true => wgpu::CompareFunction::Greater,
+                false => wgpu::CompareFunction::LessEqual,
+            }),
+            stencil: wgpu::StencilState::default(),
+            bias: wgpu::DepthBiasState::default(),
+        }),
+        multisample: scene_multisample(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(if hidden { "fs_hidden" } else { "fs_visible" }),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: HDR_FORMAT,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+impl LineGpu {
+    /// Builds the pipelines; `scene_layout` binds the globals.
+    pub fn new(device: &wgpu::Device, scene_layout: &wgpu::BindGroupLayout) -> Self {
+        let module = shaders::scene_module(device, "lines.wgsl", shaders::LINES);
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("lines"),
+            bind_group_layouts: &[Some(scene_layout)],
+            immediate_size: 0,
+        });
+        Self {
+            hidden: line_pipeline(device, &layout, &module, true),
+            visible: line_pipeline(device, &layout, &module, false),
+            buffer: None,
+            capacity: 0,
+            vertices: 0,
+        }
+    }
+
+    /// Uploads this frame's lines.
+    pub fn upload(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, lines: &[LineVertex]) {
+        self.vertices = lines.len() as u32 & !1;
+        if lines.is_empty() {
+            return;
+        }
+        if lines.len() > self.capacity || self.buffer.is_none() {
+            self.capacity = lines.len().next_power_of_two();
+            self.buffer = Some(device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("overlay lines"),
+                size: (self.capacity * std::mem::size_of::<LineVertex>()) as u64,
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }));
+        }
+        if let Some(buffer) = &self.buffer {
+            queue.write_buffer(buffer, 0, bytemuck::cast_slice(lines));
+        }
+    }
+
+    /// Lines drawn this frame.
+    pub fn count(&self) -> u32 {
+        self.vertices / 2
+    }
+
+    /// Draws them (the scene bind group must be set); nothing when there are none.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
+        let Some(buffer) = self.buffer.as_ref().filter(|_| self.vertices > 0) else {
+            return;
+        };
+        pass.set_vertex_buffer(0, buffer.slice(..));
+        for pipeline in [&self.hidden, &self.visible] {
+            pass.set_pipeline(pipeline);
+            pass.draw(0..self.vertices, 0..1);
+        }
+    }
+}
