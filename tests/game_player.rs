@@ -247,3 +247,36 @@ fn a_gap_narrower_than_the_capsule_stops_it_without_shooting_it_through() {
     assert!(furthest > -2.0, "squeezed through the gap to z {furthest}");
     assert!(fastest < 8.0, "shot at {fastest} m/s");
 }
+
+#[test]
+fn a_tilted_box_is_a_ramp_up_onto_a_box() {
+    // A 20 degree ramp (a box tilted by pitch_degrees) rising towards -z from the player's feet
+    // to the top of a 0.96 m box.
+    let mut g = game(
+        r#""ground": { "half_size": 12, "color": [0.5, 0.6, 0.4], "tile": 1 },
+        "boxes": [
+          { "centre": [0, 0.385, -1.6], "half_extents": [0.5, 0.1, 1.4], "yaw_degrees": 180,
+            "pitch_degrees": 20, "color": [0.6, 0.6, 0.7] },
+          { "centre": [0, 0.48, -3.5], "half_extents": [0.6, 0.48, 0.6], "color": [0.8, 0.5, 0.3] }
+        ]"#,
+    );
+    hold(&mut g, InputState::default(), 30);
+    let mut feet = hold(&mut g, forward(false), 130);
+    feet.extend(hold(&mut g, InputState::default(), 60));
+    let end = *feet.last().expect("steps");
+    let highest = feet.iter().map(|f| f.y).fold(f32::MIN, f32::max);
+    // Along the ramp the feet follow its surface: never far below it.
+    // Its top face meets the ground at z = -0.284 (centre 1.4 cos 20 from it).
+    let ramp_top = |z: f32| (-z - 0.284) * 20f32.to_radians().tan();
+    let deepest = feet
+        .iter()
+        .filter(|f| (-2.8..-0.5).contains(&f.z))
+        .map(|f| ramp_top(f.z) - f.y)
+        .fold(f32::MIN, f32::max);
+    println!("ramp: feet reached {highest:.3} m, ended at {end:?}, at most {deepest:.3} m under the ramp");
+    assert!(deepest < 0.05, "the feet sank {deepest} m into the ramp");
+    assert!(
+        end.y > 0.9 && (-4.1..-2.9).contains(&end.z),
+        "ended at {end:?}, not on the box"
+    );
+}

@@ -308,6 +308,9 @@ fn the_tablecloth_drapes_over_the_boulder() {
     reference::check("look-boulder", &image);
 }
 
+/// Whether a pixel's colour is an overlay's.
+type HueTest = fn([f32; 3]) -> bool;
+
 fn capture_with(scene_name: &str, steps: u32, overlays: Overlays) -> RgbaImage {
     let scene = load_scene(scene_name).unwrap_or_else(|e| panic!("{e}"));
     let mut headless =
@@ -322,7 +325,7 @@ fn capture_with(scene_name: &str, steps: u32, overlays: Overlays) -> RgbaImage {
 fn each_debug_overlay_draws_lines_of_its_own_colour() {
     // The jelly scene after 1 s: a cube and a ball resting on the ground, a cloth on a sphere.
     let plain = capture_with("jelly", 120, Overlays::default());
-    let hue: [(&str, fn([f32; 3]) -> bool); 4] = [
+    let hue: [(&str, HueTest); 4] = [
         ("springs", |[r, g, b]| r > 200.0 && g > 200.0 && b > 200.0),
         ("normals", |[r, g, b]| r > 170.0 && g > 150.0 && b < 0.6 * g),
         ("quadtree", |[r, g, b]| {
@@ -351,4 +354,70 @@ fn each_debug_overlay_draws_lines_of_its_own_colour() {
     }
     let all = capture_with("jelly", 120, Overlays::ALL);
     reference::check("overlays-all", &all);
+}
+
+#[test]
+fn the_huds_gpu_time_arrives_without_waiting() {
+    let mut headless =
+        Headless::new().unwrap_or_else(|e| panic!("screenshot tests need a GPU adapter: {e}"));
+    let (device, queue) = (headless.ctx.device.clone(), headless.ctx.queue.clone());
+    assert!(
+        headless.renderer_mut().enable_gpu_ms(&device, &queue),
+        "lavapipe and desktop GPUs offer timestamp queries"
+    );
+    let scene = load_scene("jelly").unwrap_or_else(|e| panic!("{e}"));
+    let app = wobble::app::App::new(scene, wobble::app::LoopConfig::default())
+        .unwrap_or_else(|e| panic!("{e}"));
+    let mut arrived = None;
+    for frame in 0..20 {
+        headless
+            .capture(&app, 160, 90)
+            .unwrap_or_else(|e| panic!("capture failed: {e}"));
+        // The page never waits; here a poll stands in for the browser's event loop.
+        device
+            .poll(wgpu::PollType::Poll)
+            .unwrap_or_else(|e| panic!("{e}"));
+        if let Some(ms) = headless.renderer_mut().gpu_ms() {
+            arrived = Some((frame, ms));
+            break;
+        }
+    }
+    let (frame, ms) = arrived.expect("a frame's GPU time comes back within 20 frames");
+    println!("GPU time {ms:.3} ms, back after {frame} frames");
+    assert!(ms > 0.0 && ms.is_finite());
+}
+
+#[test]
+fn what_a_frame_does_not_need_is_skipped_and_counted() {
+    // A point light far behind the camera, a box far out of view, no cloth, no player, shadow
+    // volumes: one light pass, the out-of-view caster culled, no map pass, no overlay line.
+    let json = r#"{ "name": "skipped",
+        "camera": { "eye": [0.0, 2.0, 6.0], "target": [0.0, 0.5, 0.0], "fov_y_degrees": 45.0 },
+        "sun": { "direction": [-0.3, -1.0, -0.2], "color": [1, 1, 1], "intensity": 2.0 },
+        "point_lights": [ { "position": [0.0, 2.0, 60.0], "color": [1, 1, 1], "intensity": 5.0, "range": 8.0 } ],
+        "ambient": { "sky": [0.6, 0.7, 0.9], "ground": [0.3, 0.3, 0.3], "intensity": 0.4 },
+        "ground": { "half_size": 200.0, "color": [0.5, 0.5, 0.5], "tile": 1.0 },
+        "boxes": [ { "centre": [0, 0.5, 0], "half_extents": [0.5, 0.5, 0.5], "color": [0.8, 0.4, 0.2] },
+                   { "centre": [0, 0.5, 150.0], "half_extents": [0.5, 0.5, 0.5], "color": [0.8, 0.4, 0.2] } ] }"#;
+    let mut headless =
+        Headless::new().unwrap_or_else(|e| panic!("screenshot tests need a GPU adapter: {e}"));
+    headless
+        .render_scene(scene(json), 0, 160, 90)
+        .unwrap_or_else(|e| panic!("capture failed: {e}"));
+    let stats = *headless.renderer_mut().stats();
+    println!("{stats:?}");
+    assert_eq!(stats.lights_drawn, 1, "only the sun lights the view");
+    assert_eq!(
+        stats.lights_skipped, 1,
+        "the point light behind the camera is skipped"
+    );
+    assert_eq!(stats.volume_draws, 1, "the box in view casts");
+    assert!(
+        stats.volumes_culled >= 1,
+        "the box 150 m away casts nothing into the view"
+    );
+    assert_eq!(stats.map_passes, 0, "shadow volumes draw no shadow maps");
+    assert_eq!(stats.overlay_lines, 0, "overlays are off");
+    // Ambient, the sun's pass, the overlay resolve and tone mapping.
+    assert_eq!(stats.passes, 4);
 }

@@ -64,6 +64,7 @@ fn a_five_cube_tower_thrown_against_a_wall_stays_out_of_it() {
             centre: [0.6 + 0.5 * thickness, 2.0, 0.0],
             half_extents: [0.5 * thickness, 2.0, 2.0],
             yaw_degrees: 0.0,
+            pitch_degrees: 0.0,
             color: [0.5; 3],
             casts_shadow: true,
         };

@@ -68,6 +68,7 @@ fn wall(thickness: f32) -> TriMeshDesc {
             centre: [0.5 * thickness, 1.5, 0.0],
             half_extents: [0.5 * thickness, 1.5, 1.5],
             yaw_degrees: 0.0,
+            pitch_degrees: 0.0,
             color: [0.5; 3],
             casts_shadow: true,
         })
@@ -204,6 +205,7 @@ fn drop_on_slab(thickness: f32, turn: Quat, offset: f32) -> Drop {
         centre: slab_centre.to_array(),
         half_extents: half.to_array(),
         yaw_degrees: 0.0,
+        pitch_degrees: 0.0,
         color: [0.5; 3],
         casts_shadow: true,
     });

@@ -67,8 +67,18 @@ export async function mount(canvas, { scene = 'basic', steps, shadows = 'volumes
     dropJellies: () => app.dropJellies(),
     /** Throws a ball where the camera looks (F). */
     throwBall: () => app.throwBall(),
-    /** Starts the scene again (R). */
+    /** Starts the scene again (R); the panel's settings carry over. */
     reset: () => app.reset(),
+    /** Every panel setting: `[{ key, value, type: 'number'|'choice'|'toggle', min, max, step,
+     *  options }]`. */
+    params: () => JSON.parse(app.params()),
+    /** Sets one setting by key (e.g. `substeps`, `jelly.volume.stiffness`, `overlay.springs`);
+     *  throws a readable error for a bad key or value. */
+    setParam: (key, value) => app.setParam(key, String(value)),
+    /** Pauses (true) or resumes the simulation (P); frames keep drawing. */
+    setPaused: (paused) => app.setPaused(Boolean(paused)),
+    /** One fixed step (N), meant for while paused. */
+    step: () => app.step(),
     /** Stops the animation loop. */
     stop: () => { running = false; },
   });
@@ -161,6 +171,7 @@ function attachControls(canvas, app) {
     else app.clearPointer();
   });
   window.addEventListener('keydown', (e) => {
+    if (e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement) return;
     if (MOVE_KEYS[e.code] || e.code === 'Space' || e.code.startsWith('Shift')) {
       held.add(e.code);
       sendControls();
@@ -174,6 +185,8 @@ function attachControls(canvas, app) {
     if ((e.key === 'j' || e.key === 'J') && app.stats().dropper) app.dropJellies();
     if (e.code === 'KeyF' && !e.repeat) app.throwBall();
     if (e.code === 'KeyR' && !e.repeat) app.reset();
+    if (e.code === 'KeyP' && !e.repeat) app.setPaused(!app.stats().paused);
+    if (e.code === 'KeyN') app.step();
   });
   window.addEventListener('keyup', (e) => {
     if (held.delete(e.code)) sendControls();

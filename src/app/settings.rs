@@ -71,7 +71,7 @@ impl App {
     /// After a reset: the old game's world settings and camera spring, and the spring
     /// multipliers applied to the new bodies.
     pub(super) fn carry_settings(&mut self, old: &Game) {
-        if let Err(e) = self.game.world.set_config(old.world.config().clone()) {
+        if let Err(e) = self.game.world.set_config(*old.world.config()) {
             log::error!("reset: keeping the settings: {e}");
         }
         if let (CameraRig::Spring(new), CameraRig::Spring(old)) =

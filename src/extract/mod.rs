@@ -275,7 +275,7 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
             mesh: MeshKind::Cube,
             world_from_local: Mat4::from_scale_rotation_translation(
                 Vec3::from_array(b.half_extents),
-                Quat::from_rotation_y(b.yaw_degrees.to_radians()),
+                b.rotation(),
                 Vec3::from_array(b.centre),
             ),
             albedo: srgb_to_linear(b.color),

@@ -99,7 +99,7 @@ pub fn build_level(scene: &SceneDesc) -> Result<(World, Option<TerrainGrid>), Bo
 /// A box as 8 corners and 12 outward triangles (the physics unit cube, placed).
 pub fn box_collider(b: &BoxDesc) -> TriMeshDesc {
     let half = Vec3::from_array(b.half_extents);
-    let rotation = Quat::from_rotation_y(b.yaw_degrees.to_radians());
+    let rotation = b.rotation();
     let centre = Vec3::from_array(b.centre);
     let (corners, indices) = unit_cube();
     let vertices = corners
@@ -126,6 +126,7 @@ mod tests {
             centre: [1.0, 2.0, 3.0],
             half_extents: [0.5, 1.0, 2.0],
             yaw_degrees: 30.0,
+            pitch_degrees: 0.0,
             color: [0.5; 3],
             casts_shadow: true,
         };

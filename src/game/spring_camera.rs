@@ -195,6 +195,7 @@ mod tests {
             centre: [0.0, 1.5, 2.0],
             half_extents: [3.0, 1.5, 0.1],
             yaw_degrees: 0.0,
+            pitch_degrees: 0.0,
             color: [0.5; 3],
             casts_shadow: true,
         };

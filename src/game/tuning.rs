@@ -181,7 +181,7 @@ impl Tuning {
     /// Sets `key` (one of [`Tuning::params`]' keys) to `value`; an unknown key or a value out of
     /// range is an error naming both, and changes nothing.
     pub fn set(&mut self, game: &mut Game, key: &str, value: &str) -> Result<(), String> {
-        let mut config = game.world.config().clone();
+        let mut config = *game.world.config();
         match key {
             "integrator" => {
                 config.step.integrator = Integrator::ALL

@@ -28,6 +28,7 @@ pub fn pen_walls(inner_half: f32) -> Vec<BoxDesc> {
         centre,
         half_extents,
         yaw_degrees: 0.0,
+        pitch_degrees: 0.0,
         color: [0.72, 0.7, 0.66],
         casts_shadow: true,
     };

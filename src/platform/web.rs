@@ -27,6 +27,8 @@ pub struct Wobble {
     scene_name: String,
     /// Physics (and game update) milliseconds per fixed step, smoothed over recent frames.
     physics_ms: f64,
+    /// CPU milliseconds of extracting and encoding a frame, smoothed.
+    render_cpu_ms: f64,
 }
 
 /// The physics determinism hash of `steps` steps, as hex: equal to `wobble hash --steps N`
@@ -103,7 +105,9 @@ pub async fn start_wobble(
         view_formats: vec![view_format],
     };
     surface.configure(&ctx.device, &config);
-    let renderer = Renderer::new(&ctx.device, view_format);
+    let mut renderer = Renderer::new(&ctx.device, view_format);
+    // The HUD's render ms: GPU timestamps where the adapter has them, else CPU time.
+    renderer.enable_gpu_ms(&ctx.device, &ctx.queue);
     let mut app =
         App::new(scene, LoopConfig::default()).map_err(|e| JsError::new(&e.to_string()))?;
     app.set_step_limit(
@@ -124,6 +128,7 @@ pub async fn start_wobble(
         rendered_frames: 0,
         scene_name,
         physics_ms: 0.0,
+        render_cpu_ms: 0.0,
     })
 }
 
@@ -199,6 +204,29 @@ impl Wobble {
         Ok(())
     }
 
+    /// Every panel setting as JSON: `[{ key, value, type: "number"|"choice"|"toggle", min, max,
+    /// step, options }]`.
+    pub fn params(&self) -> Result<String, JsError> {
+        serde_json::to_string(&self.app.params()).map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// Sets one panel setting (see `params`); a bad key or value is an error naming it.
+    #[wasm_bindgen(js_name = setParam)]
+    pub fn set_param(&mut self, key: &str, value: &str) -> Result<(), JsError> {
+        self.app.set_param(key, value).map_err(|e| JsError::new(&e))
+    }
+
+    /// Pauses (true) or resumes the simulation; frames keep drawing.
+    #[wasm_bindgen(js_name = setPaused)]
+    pub fn set_paused(&mut self, paused: bool) {
+        self.app.set_paused(paused);
+    }
+
+    /// One fixed step (the panel's Step button, meant for while paused).
+    pub fn step(&mut self) {
+        self.app.single_step();
+    }
+
     /// Camera zoom steps (mouse wheel).
     pub fn zoom(&mut self, steps: f32) {
         self.input.zoom += steps;
@@ -238,6 +266,7 @@ impl Wobble {
             format: Some(self.view_format),
             ..Default::default()
         });
+        let render_start = performance.as_ref().map(|p| p.now());
         self.app
             .extract(width as f32 / height as f32, &mut self.frame);
         self.renderer.render(
@@ -247,6 +276,9 @@ impl Wobble {
             &view,
             (width, height),
         );
+        if let (Some(p), Some(start)) = (&performance, render_start) {
+            self.render_cpu_ms = 0.9 * self.render_cpu_ms + 0.1 * (p.now() - start);
+        }
         self.ctx.queue.present(texture);
         self.rendered_frames += 1;
     }
@@ -281,6 +313,30 @@ impl Wobble {
         set("asleep", world.bodies_asleep.into()).map_err(js_err)?;
         set("contacts", (world.contacts as f64 / substeps).into()).map_err(js_err)?;
         set("physicsMs", self.physics_ms.into()).map_err(js_err)?;
+        set("paused", self.app.paused().into()).map_err(js_err)?;
+        set("renderCpuMs", self.render_cpu_ms.into()).map_err(js_err)?;
+        if let Some(ms) = self.renderer.gpu_ms() {
+            set("gpuMs", ms.into()).map_err(js_err)?;
+        }
+        let (particles, springs) = game.bodies.iter().fold((0usize, 0usize), |(p, s), b| {
+            game.world.mesh(b.handle).map_or((p, s), |m| {
+                (p + m.particles.pos.len(), s + m.springs.ends.len())
+            })
+        });
+        set("particles", (particles as f64).into()).map_err(js_err)?;
+        set("springs", (springs as f64).into()).map_err(js_err)?;
+        set(
+            "particlesSkipped",
+            (world.particles_skipped as f64 / substeps).into(),
+        )
+        .map_err(js_err)?;
+        let pass = self.renderer.stats();
+        set("lightsDrawn", pass.lights_drawn.into()).map_err(js_err)?;
+        set("lightsCulled", pass.lights_skipped.into()).map_err(js_err)?;
+        set("castersDrawn", (pass.volume_draws + pass.map_draws).into()).map_err(js_err)?;
+        set("castersCulled", pass.volumes_culled.into()).map_err(js_err)?;
+        set("mapPasses", pass.map_passes.into()).map_err(js_err)?;
+        set("overlayLines", pass.overlay_lines.into()).map_err(js_err)?;
         let drop_count = game.scene.dropper.as_ref().map_or(0, |d| d.count);
         set("dropper", (drop_count > 0).into()).map_err(js_err)?;
         set("dropCount", drop_count.into()).map_err(js_err)?;

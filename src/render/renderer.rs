@@ -66,8 +66,12 @@ pub struct Renderer {
     maps: ShadowMapGpu,
     /// This frame's shadow-map matrices (sun first, then six per point light).
     map_matrices: Vec<Mat4>,
-    /// Per-pass GPU timing, when a benchmark asked for it.
+    /// Per-pass GPU timing, when a benchmark or the HUD asked for it.
     timer: Option<PassTimer>,
+    /// The HUD's timing: read without waiting.
+    timer_async: bool,
+    /// GPU milliseconds of the last frame whose timestamps came back.
+    gpu_ms: Option<f64>,
     /// Debug overlay lines.
     lines: LineGpu,
 }
@@ -175,6 +179,8 @@ impl Renderer {
             maps,
             map_matrices: Vec::with_capacity(MAX_SHADOW_MATRICES),
             timer: None,
+            timer_async: false,
+            gpu_ms: None,
             lines,
         }
     }
@@ -194,6 +200,18 @@ impl Renderer {
     pub fn enable_pass_timing(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> bool {
         self.timer = PassTimer::new(device, queue);
         self.timer.is_some()
+    }
+
+    /// Times frames on the GPU for a HUD, never waiting (see [`Renderer::gpu_ms`]); false when
+    /// the device has no timestamp queries.
+    pub fn enable_gpu_ms(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> bool {
+        self.timer_async = self.enable_pass_timing(device, queue);
+        self.timer_async
+    }
+
+    /// GPU milliseconds of a recent frame (all passes), once one has come back.
+    pub fn gpu_ms(&self) -> Option<f64> {
+        self.gpu_ms
     }
 
     /// GPU milliseconds of each pass of the last frame, waiting for it to finish.
@@ -264,6 +282,9 @@ impl Renderer {
         });
         self.stats = PassStats::default();
         if let Some(t) = &mut self.timer {
+            if self.timer_async {
+                self.gpu_ms = t.take_total().or(self.gpu_ms);
+            }
             t.begin_frame();
         }
         self.ambient_pass(&mut encoder, &targets, frame);
@@ -296,6 +317,9 @@ impl Renderer {
         }
         queue.submit([encoder.finish()]);
         self.targets = Some(targets);
+        if let (Some(t), true) = (&mut self.timer, self.timer_async) {
+            t.request();
+        }
     }
 
     fn ambient_pass(

@@ -1,5 +1,10 @@
 //! GPU time per render pass from timestamp queries, where the adapter offers them (lavapipe and
-//! desktop GPUs do). Used by `wobble render-bench`; the game never turns it on.
+//! desktop GPUs do). `wobble render-bench` reads them blocking; the page's HUD reads them
+//! without waiting: a frame's readback is mapped asynchronously and taken a few frames later,
+//! and frames in between record no timestamps (the readback buffer is busy).
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 /// Most timed passes in one frame (2 timestamps each).
 const MAX_PASSES: u32 = 64;
@@ -11,6 +16,12 @@ pub struct PassTimer {
     readback: wgpu::Buffer,
     labels: Vec<&'static str>,
     period_ns: f64,
+    /// Set by the map callback of an asynchronous read.
+    mapped: Arc<AtomicBool>,
+    /// An asynchronous read is under way: the readback buffer must not be written.
+    pending: bool,
+    /// This frame records no timestamps.
+    skipping: bool,
 }
 
 impl PassTimer {
@@ -44,18 +55,22 @@ impl PassTimer {
             ),
             labels: Vec::with_capacity(MAX_PASSES as usize),
             period_ns: f64::from(queue.get_timestamp_period()),
+            mapped: Arc::new(AtomicBool::new(false)),
+            pending: false,
+            skipping: false,
         })
     }
 
     /// Starts a frame.
     pub fn begin_frame(&mut self) {
         self.labels.clear();
+        self.skipping = self.pending;
     }
 
     /// Timestamp writes for the next pass, labelled `label`; `None` once the frame is full.
     pub fn writes(&mut self, label: &'static str) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
         let index = self.labels.len() as u32;
-        if index >= MAX_PASSES {
+        if index >= MAX_PASSES || self.skipping {
             return None;
         }
         self.labels.push(label);
@@ -69,12 +84,47 @@ impl PassTimer {
     /// Copies this frame's timestamps towards the readback buffer (call before submitting).
     pub fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
         let count = 2 * self.labels.len() as u32;
-        if count == 0 {
+        if count == 0 || self.skipping {
             return;
         }
         encoder.resolve_query_set(&self.set, 0..count, &self.resolve, 0);
         let bytes = u64::from(count) * wgpu::QUERY_SIZE as u64;
         encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.readback, 0, bytes);
+    }
+
+    /// After submitting a frame that recorded timestamps: maps its readback without waiting.
+    pub fn request(&mut self) {
+        if self.pending || self.skipping || self.labels.is_empty() {
+            return;
+        }
+        self.pending = true;
+        self.mapped.store(false, Ordering::Release);
+        let mapped = Arc::clone(&self.mapped);
+        self.readback
+            .slice(..)
+            .map_async(wgpu::MapMode::Read, move |r| {
+                mapped.store(r.is_ok(), Ordering::Release);
+            });
+    }
+
+    /// The GPU milliseconds of the frame last requested, summed over its passes, once its
+    /// readback has arrived (then the next frame records timestamps again).
+    pub fn take_total(&mut self) -> Option<f64> {
+        if !self.pending || !self.mapped.load(Ordering::Acquire) {
+            return None;
+        }
+        let total = {
+            let mapped = self.readback.slice(..).get_mapped_range().ok()?;
+            let ticks: &[u64] = bytemuck::cast_slice(&mapped);
+            (0..self.labels.len())
+                .map(|i| ticks[2 * i + 1].saturating_sub(ticks[2 * i]) as f64)
+                .sum::<f64>()
+                * self.period_ns
+                / 1e6
+        };
+        self.readback.unmap();
+        self.pending = false;
+        Some(total)
     }
 
     /// Waits for the GPU and returns each pass's label and milliseconds, in frame order.

@@ -305,11 +305,22 @@ pub struct BoxDesc {
     /// Rotation about +Y, degrees.
     #[serde(default)]
     pub yaw_degrees: f32,
+    /// Then a tilt about the box's own x axis, degrees: positive lifts its +z end (a ramp).
+    #[serde(default)]
+    pub pitch_degrees: f32,
     /// sRGB colour.
     pub color: [f32; 3],
     /// Whether it casts a shadow.
     #[serde(default = "default_true")]
     pub casts_shadow: bool,
+}
+
+impl BoxDesc {
+    /// The box's orientation: the yaw, then the tilt.
+    pub fn rotation(&self) -> glam::Quat {
+        glam::Quat::from_rotation_y(self.yaw_degrees.to_radians())
+            * glam::Quat::from_rotation_x(-self.pitch_degrees.to_radians())
+    }
 }
 
 fn default_true() -> bool {

@@ -201,6 +201,7 @@ impl Validator<'_> {
                 self.positive(&format!("boxes[{i}].half_extents[{axis}]"), *h)?;
             }
             self.finite(&format!("boxes[{i}].yaw_degrees"), &[b.yaw_degrees])?;
+            self.finite(&format!("boxes[{i}].pitch_degrees"), &[b.pitch_degrees])?;
             self.colour(&format!("boxes[{i}].color"), &b.color)?;
         }
         for (i, sp) in s.spheres.iter().enumerate() {

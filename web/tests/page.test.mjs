@@ -146,10 +146,10 @@ test('the pile scene drops more jellies from its button and from J, and counts t
     await browser.page.keyboard.press('j');
     const after = await waitForStats(browser.page, (s) => s.bodies === 150 && s.physicsMs > 0);
     assert.equal(after.dropped, 150);
-    // The counters line shows the world's numbers (refreshed 4 times a second).
+    // The HUD shows the world's numbers (refreshed 4 times a second).
     await browser.page.waitForFunction(() =>
-      /150 bodies .* contacts per substep .* ms per step/.test(
-        document.getElementById('wobble-counters').textContent));
+      /physics .* ms\/step .* particles, .* springs, .* contacts .* bodies \d+ awake \/ \d+ asleep/.test(
+        document.querySelector('.wobble-counters').textContent));
     console.log(`pile in the page: ${after.contacts.toFixed(0)} contacts per substep, ` +
       `${after.physicsMs.toFixed(1)} ms physics per step with ${after.bodies} bodies`);
     assert.deepEqual(browser.consoleErrors, []);
@@ -200,6 +200,104 @@ test('a replay played in the page gives the native state hash', async () => {
     console.log(`replay ${file}: wasm ${wasm}, native ${native}`);
     assert.match(native, /^[0-9a-f]{16}$/);
     assert.equal(wasm, native);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('the panel changes settings, rejects bad ones, pauses, steps and turns on overlays', async () => {
+  const browser = await openBrowser({ width: 640, height: 400 });
+  try {
+    const { page } = browser;
+    await page.goto(`${BASE_URL}?scene=level`);
+    await waitForStats(page, (s) => s.frame >= 3);
+    await page.locator('.wobble-panel summary').click();
+    const substeps = page.locator('[data-key="substeps"]');
+    await substeps.fill('12');
+    await substeps.dispatchEvent('change');
+    const value = (key) => page.evaluate((k) => window.wobble.params().find((p) => p.key === k).value, key);
+    assert.equal(await value('substeps'), '12');
+    await substeps.fill('0');
+    await substeps.dispatchEvent('change');
+    assert.match(await page.locator('.wobble-error').textContent(), /`substeps` must be within 1..=64/);
+    assert.equal(await value('substeps'), '12', 'a rejected value changes nothing');
+    await page.locator('[data-key="integrator"]').selectOption('implicit_euler');
+    assert.equal(await value('integrator'), 'implicit_euler');
+
+    await page.locator('[data-key="pause"]').click();
+    const paused = await waitForStats(page, (s) => s.paused);
+    await waitForStats(page, new Function(`return (s) => s.frame >= ${paused.frame + 5}`)());
+    assert.equal((await page.evaluate(() => window.wobble.stats())).steps, paused.steps, 'paused');
+    await page.locator('[data-key="step"]').click();
+    await waitForStats(page, new Function(`return (s) => s.steps === ${paused.steps + 1}`)());
+
+    await page.locator('[data-key="overlay.springs"]').check();
+    const lines = await waitForStats(page, (s) => s.overlayLines > 1000);
+    console.log(`springs overlay: ${lines.overlayLines} lines; HUD: ` +
+      await page.locator('.wobble-counters').textContent());
+    assert.match(await page.locator('.wobble-counters').textContent(),
+      /fps .* physics .* render .* ms (GPU|CPU) .* lights \d+ drawn \/ \d+ culled .* casters \d+ drawn \/ \d+ culled/);
+    assert.deepEqual(browser.consoleErrors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('a gamepad walks the player with its left stick and jumps with A', async () => {
+  const browser = await openBrowser({ width: 480, height: 270 });
+  try {
+    const { page } = browser;
+    // A standard-mapping pad the test moves by hand (headless Chromium has no real one).
+    await page.addInitScript(() => {
+      const buttons = Array.from({ length: 17 }, () => ({ pressed: false, value: 0 }));
+      window.testPad = { connected: true, id: 'test pad', index: 0, mapping: 'standard', axes: [0, 0, 0, 0], buttons };
+      Object.defineProperty(navigator, 'getGamepads', { value: () => [window.testPad] });
+    });
+    await page.goto(`${BASE_URL}?scene=level`);
+    const first = await waitForStats(page, (s) => s.frame >= 3 && s.player?.onGround);
+    await page.evaluate(() => { window.testPad.axes[1] = -1; });
+    await page.waitForTimeout(1500);
+    await page.evaluate(() => { window.testPad.axes[1] = 0; });
+    const moved = (await page.evaluate(() => window.wobble.stats())).player;
+    const dz = moved.z - first.player.z;
+    console.log(`gamepad stick forward 1.5 s: the player moved ${dz.toFixed(2)} m along z`);
+    assert.ok(dz < -0.5, `the player moved only ${dz} m`);
+    await waitForStats(page, (s) => s.player.onGround);
+    await page.evaluate(() => { window.testPad.buttons[0].pressed = true; });
+    await waitForStats(page, (s) => !s.player.onGround);
+    await page.evaluate(() => { window.testPad.buttons[0].pressed = false; });
+    assert.deepEqual(browser.consoleErrors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('touch: a stick on the left half walks the player, the Jump button jumps', async () => {
+  const browser = await openBrowser({ width: 480, height: 270 });
+  try {
+    const { page } = browser;
+    await page.goto(`${BASE_URL}?scene=level`);
+    const first = await waitForStats(page, (s) => s.frame >= 3 && s.player?.onGround);
+    const cdp = await page.context().newCDPSession(page);
+    await cdp.send('Emulation.setTouchEmulationEnabled', { enabled: true, maxTouchPoints: 5 });
+    const touch = (type, points) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: points });
+    // A finger lands at (100, 200) and pushes the stick up 70 px (past its 60 px edge).
+    await touch('touchStart', [{ x: 100, y: 200, id: 1 }]);
+    for (let y = 190; y >= 130; y -= 10) await touch('touchMove', [{ x: 100, y, id: 1 }]);
+    await page.waitForTimeout(1500);
+    await touch('touchEnd', []);
+    const moved = (await page.evaluate(() => window.wobble.stats())).player;
+    const dz = moved.z - first.player.z;
+    console.log(`touch stick forward 1.5 s: the player moved ${dz.toFixed(2)} m along z`);
+    assert.ok(dz < -0.5, `the player moved only ${dz} m`);
+    const jump = page.locator('.wobble-jump');
+    assert.equal(await jump.isVisible(), true, 'the Jump button shows once the canvas is touched');
+    await waitForStats(page, (s) => s.player.onGround);
+    const box = await jump.boundingBox();
+    await touch('touchStart', [{ x: box.x + box.width / 2, y: box.y + box.height / 2, id: 2 }]);
+    await waitForStats(page, (s) => !s.player.onGround);
+    await touch('touchEnd', []);
+    assert.deepEqual(browser.consoleErrors, []);
   } finally {
     await browser.close();
   }
