@@ -9,7 +9,7 @@ use crate::physics::world::{
 };
 use crate::physics::{unit_cube, StepConfig};
 use crate::scene::{terrain_grid, BoxDesc, SceneDesc, TerrainGrid};
-use glam::{Quat, Vec2, Vec3};
+use glam::{Vec2, Vec3};
 
 /// Substep of the game's world: 1/480 s, the lab's choice for the XPBD default (8 at 60 Hz).
 const SUBSTEP_HZ: f32 = 480.0;
