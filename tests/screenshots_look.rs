@@ -10,9 +10,18 @@ use wobble::extract::Overlays;
 use wobble::platform::headless::Headless;
 use wobble::scene::{load_scene, parse_scene, CameraMode, SceneDesc};
 
-fn capture(scene: SceneDesc, steps: u32, (width, height): (u32, u32)) -> RgbaImage {
-    let mut headless =
-        Headless::new().unwrap_or_else(|e| panic!("screenshot tests need a GPU adapter: {e}"));
+fn capture(scene: SceneDesc, steps: u32, size: (u32, u32)) -> RgbaImage {
+    capture_samples(scene, steps, size, 4)
+}
+
+fn capture_samples(
+    scene: SceneDesc,
+    steps: u32,
+    (width, height): (u32, u32),
+    samples: u32,
+) -> RgbaImage {
+    let mut headless = Headless::with_samples(samples)
+        .unwrap_or_else(|e| panic!("screenshot tests need a GPU adapter: {e}"));
     headless
         .render_scene(scene, steps, width, height)
         .unwrap_or_else(|e| panic!("capture failed: {e}"))
@@ -72,56 +81,64 @@ fn edge_crossings(image: &RgbaImage) -> (usize, usize) {
     (blended, stepped)
 }
 
+const SILHOUETTE_SCENE: &str = r#"{ "name": "msaa-silhouette",
+    "camera": { "eye": [0.0, 4.0, 3.0], "target": [0.0, 0.0, 0.0], "fov_y_degrees": 40.0 },
+    "sun": { "direction": [0.0, -1.0, 0.0], "color": [1, 1, 1], "intensity": 0.0 },
+    "ambient": { "sky": [1, 1, 1], "ground": [1, 1, 1], "intensity": 1.0 },
+    "ground": { "half_size": 30.0, "color": [0.9, 0.9, 0.9], "tile": 0.0 },
+    "boxes": [ { "centre": [0, 0.3, 0], "half_extents": [0.6, 0.3, 0.6], "yaw_degrees": 23.0,
+                 "color": [0.05, 0.05, 0.05] } ] }"#;
+
+// Looking straight down at a plain ground; the only edges are the shadow of a box high above
+// and behind the camera, so this measures the stencil test per sample.
+const SHADOW_EDGE_SCENE: &str = r#"{ "name": "msaa-shadow",
+    "camera": { "eye": [0.0, 3.0, 0.01], "target": [0.0, 0.0, 0.0], "fov_y_degrees": 50.0 },
+    "sun": { "direction": [0.0, -1.0, 0.0], "color": [1, 1, 1], "intensity": 3.0 },
+    "ambient": { "sky": [1, 1, 1], "ground": [1, 1, 1], "intensity": 0.05 },
+    "ground": { "half_size": 30.0, "color": [0.8, 0.8, 0.8], "tile": 0.0 },
+    "boxes": [ { "centre": [0, 6.0, 0], "half_extents": [0.5, 0.05, 0.5], "yaw_degrees": 23.0,
+                 "color": [0.5, 0.5, 0.5] } ] }"#;
+
+/// Share of strong edge crossings that are blended, at `samples` per pixel.
+fn blended_share(json: &str, size: (u32, u32), samples: u32) -> f32 {
+    let image = capture_samples(scene(json), 0, size, samples);
+    let (blended, stepped) = edge_crossings(&image);
+    assert!(blended + stepped > 100, "the edges are in view");
+    blended as f32 / (blended + stepped) as f32
+}
+
 #[test]
 fn silhouettes_are_multisampled() {
     // A dark box against a bright plain ground, no shadows in view.
-    let image = capture(
-        scene(
-            r#"{ "name": "msaa-silhouette",
-            "camera": { "eye": [0.0, 4.0, 3.0], "target": [0.0, 0.0, 0.0], "fov_y_degrees": 40.0 },
-            "sun": { "direction": [0.0, -1.0, 0.0], "color": [1, 1, 1], "intensity": 0.0 },
-            "ambient": { "sky": [1, 1, 1], "ground": [1, 1, 1], "intensity": 1.0 },
-            "ground": { "half_size": 30.0, "color": [0.9, 0.9, 0.9], "tile": 0.0 },
-            "boxes": [ { "centre": [0, 0.3, 0], "half_extents": [0.6, 0.3, 0.6], "yaw_degrees": 23.0,
-                         "color": [0.05, 0.05, 0.05] } ] }"#,
-        ),
-        0,
-        (240, 160),
+    let (four, one) = (
+        blended_share(SILHOUETTE_SCENE, (240, 160), 4),
+        blended_share(SILHOUETTE_SCENE, (240, 160), 1),
     );
-    let (blended, stepped) = edge_crossings(&image);
-    let share = blended as f32 / (blended + stepped).max(1) as f32;
-    println!("silhouette crossings: {blended} blended, {stepped} stepped ({share:.2})");
-    assert!(blended + stepped > 200, "the box's edges are in view");
+    println!("silhouette crossings blended: {four:.2} at 4x, {one:.2} at 1x");
     assert!(
-        share > 0.3,
-        "only {share:.2} of the silhouette crossings are blended"
+        four > 0.3,
+        "only {four:.2} of the silhouette crossings are blended at 4x"
+    );
+    assert!(
+        one < 0.05,
+        "{one:.2} blended with one sample: the measure is broken"
     );
 }
 
 #[test]
 fn stencil_shadow_edges_are_multisampled() {
-    // Looking straight down at a plain ground; the only edges are the shadow of a box high
-    // above and behind the camera, so this measures the stencil test per sample.
-    let image = capture(
-        scene(
-            r#"{ "name": "msaa-shadow",
-            "camera": { "eye": [0.0, 3.0, 0.01], "target": [0.0, 0.0, 0.0], "fov_y_degrees": 50.0 },
-            "sun": { "direction": [0.0, -1.0, 0.0], "color": [1, 1, 1], "intensity": 3.0 },
-            "ambient": { "sky": [1, 1, 1], "ground": [1, 1, 1], "intensity": 0.05 },
-            "ground": { "half_size": 30.0, "color": [0.8, 0.8, 0.8], "tile": 0.0 },
-            "boxes": [ { "centre": [0, 6.0, 0], "half_extents": [0.5, 0.05, 0.5], "yaw_degrees": 23.0,
-                         "color": [0.5, 0.5, 0.5] } ] }"#,
-        ),
-        0,
-        (200, 200),
+    let (four, one) = (
+        blended_share(SHADOW_EDGE_SCENE, (200, 200), 4),
+        blended_share(SHADOW_EDGE_SCENE, (200, 200), 1),
     );
-    let (blended, stepped) = edge_crossings(&image);
-    let share = blended as f32 / (blended + stepped).max(1) as f32;
-    println!("shadow crossings: {blended} blended, {stepped} stepped ({share:.2})");
-    assert!(blended + stepped > 100, "the shadow's edges are in view");
+    println!("shadow edge crossings blended: {four:.2} at 4x, {one:.2} at 1x");
     assert!(
-        share > 0.3,
-        "only {share:.2} of the shadow edge crossings are blended"
+        four > 0.3,
+        "only {four:.2} of the shadow edge crossings are blended at 4x"
+    );
+    assert!(
+        one < 0.05,
+        "{one:.2} blended with one sample: the measure is broken"
     );
 }
 

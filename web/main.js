@@ -1,4 +1,4 @@
-// Embedding API: `mount(canvas, { scene, steps })` starts Wobble in any canvas and returns a
+// Embedding API: `mount(canvas, { scene, steps, shadows, msaa })` starts Wobble in any canvas and returns a
 // small read-only handle. The canvas follows its CSS size times devicePixelRatio.
 import init, { physicsHash, replayHash, sceneHash, startWobble } from '../pkg/wobble.js';
 
@@ -12,12 +12,12 @@ export function showMessage(element, text) {
 }
 
 /** Starts Wobble in `canvas`; rejects with a readable message when it cannot. */
-export async function mount(canvas, { scene = 'basic', steps, shadows = 'volumes' } = {}) {
+export async function mount(canvas, { scene = 'basic', steps, shadows = 'volumes', msaa = 4 } = {}) {
   const loadMs = performance.now();
   if (!navigator.gpu) throw new Error(NO_WEBGPU);
   await init();
   sizeCanvas(canvas, canvas.clientWidth, canvas.clientHeight, window.devicePixelRatio);
-  const app = await startWobble(canvas, scene, steps);
+  const app = await startWobble(canvas, scene, steps, msaa === 1 ? 1 : 4);
   app.setShadowMode(shadows);
   let firstFrameMs = null;
   let running = true;

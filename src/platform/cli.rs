@@ -9,6 +9,7 @@ use std::path::Path;
 const USAGE: &str = "usage:
   wobble screenshot --scene NAME|FILE.json --frames N --size WxH --out FILE.png
                     [--shadows volumes|maps] [--overlays springs,normals,quadtree,contacts,camera|all]
+                    [--msaa 4|1]
       render the scene after N fixed steps, exactly as the page shows it (with debug overlays)
   wobble compare --reference A.png --actual B.png [--diff D.png] [--max-mean X] [--max-p99 Y]
       FLIP-compare two images; prints mean and 99th percentile, fails above X or Y
@@ -125,7 +126,12 @@ fn screenshot(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
     let mode = shadow_mode(flags)?;
     let overlays = Overlays::parse(flags.get("overlays").unwrap_or("none"))
         .map_err(|e| format!("--overlays: {e}"))?;
-    let mut headless = Headless::new().map_err(|e| e.to_string())?;
+    let samples = match flags.get("msaa").unwrap_or("4") {
+        "4" => 4,
+        "1" => 1,
+        other => return Err(format!("--msaa `{other}` must be 4 or 1")),
+    };
+    let mut headless = Headless::with_samples(samples).map_err(|e| e.to_string())?;
     headless.renderer_mut().set_shadow_mode(mode);
     headless.set_overlays(overlays);
     let image = headless

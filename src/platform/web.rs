@@ -61,12 +61,14 @@ pub fn replay_hash(text: &str, source: &str) -> Result<String, JsError> {
 }
 
 /// Starts `scene` (a built-in name) in `canvas`. `step_limit` (from the page's `?steps=N`)
-/// stops the simulation after that many fixed steps, so tests see a known frame.
+/// stops the simulation after that many fixed steps, so tests see a known frame; `samples`
+/// (`?msaa=`) is 4 (the default) or 1 samples per pixel.
 #[wasm_bindgen(js_name = startWobble)]
 pub async fn start_wobble(
     canvas: web_sys::HtmlCanvasElement,
     scene: String,
     step_limit: Option<f64>,
+    samples: Option<u32>,
 ) -> Result<Wobble, JsError> {
     console_error_panic_hook::set_once();
     let scene = load_scene(&scene).map_err(|e| JsError::new(&e.to_string()))?;
@@ -105,7 +107,11 @@ pub async fn start_wobble(
         view_formats: vec![view_format],
     };
     surface.configure(&ctx.device, &config);
-    let mut renderer = Renderer::new(&ctx.device, view_format);
+    let mut renderer = Renderer::with_samples(
+        &ctx.device,
+        view_format,
+        samples.unwrap_or(crate::render::SAMPLES),
+    );
     // The HUD's render ms: GPU timestamps where the adapter has them, else CPU time.
     renderer.enable_gpu_ms(&ctx.device, &ctx.queue);
     let mut app =

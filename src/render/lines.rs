@@ -23,6 +23,7 @@ fn line_pipeline(
     layout: &wgpu::PipelineLayout,
     module: &wgpu::ShaderModule,
     hidden: bool,
+    samples: u32,
 ) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(if hidden { "lines hidden" } else { "lines" }),
@@ -51,7 +52,7 @@ fn line_pipeline(
             stencil: wgpu::StencilState::default(),
             bias: wgpu::DepthBiasState::default(),
         }),
-        multisample: scene_multisample(),
+        multisample: scene_multisample(samples),
         fragment: Some(wgpu::FragmentState {
             module,
             entry_point: Some(if hidden { "fs_hidden" } else { "fs_visible" }),
@@ -68,8 +69,8 @@ fn line_pipeline(
 }
 
 impl LineGpu {
-    /// Builds the pipelines; `scene_layout` binds the globals.
-    pub fn new(device: &wgpu::Device, scene_layout: &wgpu::BindGroupLayout) -> Self {
+    /// Builds the pipelines for targets of `samples`; `scene_layout` binds the globals.
+    pub fn new(device: &wgpu::Device, scene_layout: &wgpu::BindGroupLayout, samples: u32) -> Self {
         let module = shaders::scene_module(device, "lines.wgsl", shaders::LINES);
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("lines"),
@@ -77,8 +78,8 @@ impl LineGpu {
             immediate_size: 0,
         });
         Self {
-            hidden: line_pipeline(device, &layout, &module, true),
-            visible: line_pipeline(device, &layout, &module, false),
+            hidden: line_pipeline(device, &layout, &module, true, samples),
+            visible: line_pipeline(device, &layout, &module, false, samples),
             buffer: None,
             capacity: 0,
             vertices: 0,

@@ -4,7 +4,7 @@
 use super::deform::DeformVertex;
 use super::mesh::GpuVertex;
 use super::shaders;
-use super::targets::{DEPTH_FORMAT, HDR_FORMAT, SAMPLES};
+use super::targets::{DEPTH_FORMAT, HDR_FORMAT};
 use crate::extract::GpuInstance;
 
 /// Every pipeline a frame uses.
@@ -86,12 +86,13 @@ struct SceneDesc<'a> {
     cull_mode: Option<wgpu::Face>,
     unclipped_depth: bool,
     color: Option<wgpu::ColorTargetState>,
+    samples: u32,
 }
 
 /// Every pipeline drawing into the scene targets renders at their sample count.
-pub(super) fn scene_multisample() -> wgpu::MultisampleState {
+pub(super) fn scene_multisample(samples: u32) -> wgpu::MultisampleState {
     wgpu::MultisampleState {
-        count: SAMPLES,
+        count: samples,
         ..Default::default()
     }
 }
@@ -120,7 +121,7 @@ fn scene_pipeline(device: &wgpu::Device, d: SceneDesc<'_>) -> wgpu::RenderPipeli
             stencil: d.stencil,
             bias: wgpu::DepthBiasState::default(),
         }),
-        multisample: scene_multisample(),
+        multisample: scene_multisample(d.samples),
         fragment: Some(wgpu::FragmentState {
             module: d.module,
             entry_point: Some("fs_main"),
@@ -140,6 +141,7 @@ impl Pipelines {
         shadow_lookup_layout: &wgpu::BindGroupLayout,
         tonemap_layout: &wgpu::BindGroupLayout,
         output_format: wgpu::TextureFormat,
+        samples: u32,
     ) -> Self {
         let unclipped_depth = device
             .features()
@@ -174,6 +176,7 @@ impl Pipelines {
             cull_mode: Some(wgpu::Face::Back),
             unclipped_depth: false,
             color: hdr_target(None),
+            samples,
         };
         let volume_module =
             shaders::scene_module(device, "shadow_volume.wgsl", shaders::SHADOW_VOLUME);
@@ -199,6 +202,7 @@ impl Pipelines {
                 blend: None,
                 write_mask: wgpu::ColorWrites::empty(),
             }),
+            samples,
         };
         let light_module = shaders::scene_module(device, "light.wgsl", shaders::LIGHT);
         let additive = wgpu::BlendState {
@@ -225,6 +229,7 @@ impl Pipelines {
             cull_mode: Some(wgpu::Face::Back),
             unclipped_depth: false,
             color: hdr_target(Some(additive)),
+            samples,
         };
         let both = |d: SceneDesc<'_>, deform_label: &str| {
             (
@@ -243,7 +248,7 @@ impl Pipelines {
         let (volume, deform_volume) = both(volume_desc, "deform shadow volumes");
         let (light, deform_light) = both(light_desc, "deform light");
         let tonemap = tonemap_pipeline(device, tonemap_layout, output_format);
-        let sky = sky_pipeline(device, &layout);
+        let sky = sky_pipeline(device, &layout, samples);
         Self {
             sky,
             ambient,
@@ -257,7 +262,11 @@ impl Pipelines {
     }
 }
 
-fn sky_pipeline(device: &wgpu::Device, layout: &wgpu::PipelineLayout) -> wgpu::RenderPipeline {
+fn sky_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    samples: u32,
+) -> wgpu::RenderPipeline {
     let module = shaders::scene_module(device, "sky.wgsl", shaders::SKY);
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("sky"),
@@ -277,7 +286,7 @@ fn sky_pipeline(device: &wgpu::Device, layout: &wgpu::PipelineLayout) -> wgpu::R
             stencil: wgpu::StencilState::default(),
             bias: wgpu::DepthBiasState::default(),
         }),
-        multisample: scene_multisample(),
+        multisample: scene_multisample(samples),
         fragment: Some(wgpu::FragmentState {
             module: &module,
             entry_point: Some("fs_main"),

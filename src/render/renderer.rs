@@ -9,7 +9,7 @@ use super::passes::{FramePass, PassStats};
 use super::pipelines::Pipelines;
 use super::shadow_map::{ShadowMode, MAX_SHADOW_MATRICES};
 use super::shadow_map_gpu::ShadowMapGpu;
-use super::targets::FrameTargets;
+use super::targets::{FrameTargets, SAMPLES};
 use super::terrain::GpuTerrain;
 use super::timer::PassTimer;
 use crate::extract::{
@@ -39,6 +39,7 @@ struct SlotInstances {
 /// Owns pipelines and buffers; draws frames into a caller's colour view.
 pub struct Renderer {
     output_format: wgpu::TextureFormat,
+    samples: u32,
     pipelines: Pipelines,
     tonemap_layout: wgpu::BindGroupLayout,
     globals: wgpu::Buffer,
@@ -90,8 +91,19 @@ fn uniform_entry(binding: u32, dynamic: bool, size: u64) -> wgpu::BindGroupLayou
 }
 
 impl Renderer {
-    /// Builds pipelines for output targets of `output_format` (an sRGB format gives correct output).
+    /// Builds pipelines for output targets of `output_format` (an sRGB format gives correct
+    /// output), 4x multisampled.
     pub fn new(device: &wgpu::Device, output_format: wgpu::TextureFormat) -> Self {
+        Self::with_samples(device, output_format, SAMPLES)
+    }
+
+    /// The same with `samples` per pixel: 1, or 4 (anything else is taken as 4).
+    pub fn with_samples(
+        device: &wgpu::Device,
+        output_format: wgpu::TextureFormat,
+        samples: u32,
+    ) -> Self {
+        let samples = if samples == 1 { 1 } else { SAMPLES };
         let globals_size = std::mem::size_of::<GpuGlobals>() as u64;
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("globals"),
@@ -146,17 +158,19 @@ impl Renderer {
             }],
         });
         let maps = ShadowMapGpu::new(device, &scene_layout);
-        let lines = LineGpu::new(device, &scene_layout);
+        let lines = LineGpu::new(device, &scene_layout, samples);
         let pipelines = Pipelines::new(
             device,
             &scene_layout,
             &maps.lookup_layout,
             &tonemap_layout,
             output_format,
+            samples,
         );
         let instance_capacity = 64;
         Self {
             output_format,
+            samples,
             pipelines,
             tonemap_layout,
             globals,
@@ -183,6 +197,11 @@ impl Renderer {
             gpu_ms: None,
             lines,
         }
+    }
+
+    /// Samples per pixel of the scene targets.
+    pub fn samples(&self) -> u32 {
+        self.samples
     }
 
     /// The output format the pipelines were built for.
@@ -270,6 +289,7 @@ impl Renderer {
                 device,
                 &self.tonemap_layout,
                 (width, height),
+                self.samples,
             ));
         }
         self.upload(device, queue, frame);
@@ -283,7 +303,9 @@ impl Renderer {
         self.stats = PassStats::default();
         if let Some(t) = &mut self.timer {
             if self.timer_async {
-                self.gpu_ms = t.take_total().or(self.gpu_ms);
+                // Some adapters (SwiftShader) answer every timestamp with zero: then the HUD
+                // falls back to CPU time rather than show 0 ms.
+                self.gpu_ms = t.take_total().filter(|&ms| ms > 0.0).or(self.gpu_ms);
             }
             t.begin_frame();
         }
@@ -458,10 +480,14 @@ impl Renderer {
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                 view: &targets.hdr,
                 depth_slice: None,
-                resolve_target: Some(&targets.resolved),
+                resolve_target: targets.resolved.as_ref(),
                 ops: wgpu::Operations {
                     load: wgpu::LoadOp::Load,
-                    store: wgpu::StoreOp::Discard,
+                    // With one sample the tone mapping reads this very target.
+                    store: match targets.resolved {
+                        Some(_) => wgpu::StoreOp::Discard,
+                        None => wgpu::StoreOp::Store,
+                    },
                 },
             })],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {

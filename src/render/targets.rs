@@ -6,9 +6,9 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24PlusSt
 /// Linear light accumulates here (lights add up past 1) before tone mapping.
 pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
-/// Samples per pixel of the scene targets. Depth and stencil are per sample too, so shadow
-/// volumes stay exact at every sample and only edges are blended. WebGPU guarantees 4x for
-/// both formats.
+/// Samples per pixel of the scene targets by default. Depth and stencil are per sample too,
+/// so shadow volumes stay exact at every sample and only edges are blended. WebGPU guarantees
+/// 4x for both formats; 1 is the other choice (software rasterisers pay about 4x for 4x).
 pub const SAMPLES: u32 = 4;
 
 /// The depth-stencil and HDR targets of one output size.
@@ -17,10 +17,11 @@ pub struct FrameTargets {
     pub depth: wgpu::TextureView,
     /// HDR colour view (multisampled).
     pub hdr: wgpu::TextureView,
-    /// `hdr` resolved to one sample per pixel, for tone mapping. Resolving, not reading the
-    /// samples, because WebGL2 cannot sample a multisampled texture.
-    pub resolved: wgpu::TextureView,
-    /// Binds `resolved` for the tone-mapping pass.
+    /// `hdr` resolved to one sample per pixel, for tone mapping (`None` with one sample: then
+    /// tone mapping reads `hdr`). Resolving, not reading the samples, because WebGL2 cannot
+    /// sample a multisampled texture.
+    pub resolved: Option<wgpu::TextureView>,
+    /// Binds the resolved HDR image for the tone-mapping pass.
     pub tonemap_bind_group: wgpu::BindGroup,
     /// Size in pixels.
     pub size: (u32, u32),
@@ -53,18 +54,20 @@ fn target(
 }
 
 impl FrameTargets {
-    /// Creates targets of `size` (both sides > 0).
+    /// Creates targets of `size` (both sides > 0) with `samples` per pixel (1 or 4).
     pub fn new(
         device: &wgpu::Device,
         tonemap_layout: &wgpu::BindGroupLayout,
         size: (u32, u32),
+        samples: u32,
     ) -> Self {
+        let single = samples == 1;
         let depth = target(
             device,
             "depth-stencil",
             size,
             DEPTH_FORMAT,
-            SAMPLES,
+            samples,
             wgpu::TextureUsages::RENDER_ATTACHMENT,
         );
         let hdr = target(
@@ -72,23 +75,30 @@ impl FrameTargets {
             "hdr",
             size,
             HDR_FORMAT,
-            SAMPLES,
-            wgpu::TextureUsages::RENDER_ATTACHMENT,
+            samples,
+            match single {
+                true => {
+                    wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING
+                }
+                false => wgpu::TextureUsages::RENDER_ATTACHMENT,
+            },
         );
-        let resolved = target(
-            device,
-            "hdr resolved",
-            size,
-            HDR_FORMAT,
-            1,
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-        );
+        let resolved = (!single).then(|| {
+            target(
+                device,
+                "hdr resolved",
+                size,
+                HDR_FORMAT,
+                1,
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            )
+        });
         let tonemap_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("tonemap"),
             layout: tonemap_layout,
             entries: &[wgpu::BindGroupEntry {
                 binding: 0,
-                resource: wgpu::BindingResource::TextureView(&resolved),
+                resource: wgpu::BindingResource::TextureView(resolved.as_ref().unwrap_or(&hdr)),
             }],
         });
         Self {

@@ -85,8 +85,8 @@ pub fn render_bench(options: &BenchOptions) -> Result<String, String> {
             " unavailable (no TIMESTAMP_QUERY)"
         }
     );
-    out.push_str("| scene | shadows | triangles | volume caps | volume quads | lit screens | ambient | shadow maps | lights | tonemap | GPU total | wall per frame |\n");
-    out.push_str("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    out.push_str("| scene | shadows | triangles | volume caps | volume quads | lit screens | ambient | shadow maps | lights | overlay + resolve | tonemap | GPU total | wall per frame |\n");
+    out.push_str("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     let target = headless
         .ctx
         .device
@@ -153,7 +153,7 @@ pub fn render_bench(options: &BenchOptions) -> Result<String, String> {
             };
             let _ = writeln!(
                 out,
-                "| {} | {} | {tris} | {} | {} | {lit:.2} | {} | {} | {} | {} | {} | {:.2} |",
+                "| {} | {} | {tris} | {} | {} | {lit:.2} | {} | {} | {} | {} | {} | {} | {:.2} |",
                 name,
                 mode.name(),
                 if mode == ShadowMode::Volumes {
@@ -169,6 +169,7 @@ pub fn render_bench(options: &BenchOptions) -> Result<String, String> {
                 cell("ambient"),
                 cell("shadow map"),
                 cell("lights"),
+                cell("overlay"),
                 cell("tonemap"),
                 cell("total"),
                 median(&mut walls),

@@ -39,8 +39,13 @@ pub type Rgba = image::RgbaImage;
 impl Headless {
     /// Opens the first adapter; no adapter is an error (tests must fail, not skip).
     pub fn new() -> Result<Self, RenderError> {
+        Self::with_samples(crate::render::SAMPLES)
+    }
+
+    /// The same with `samples` per pixel (1 or 4), as the page's `?msaa=`.
+    pub fn with_samples(samples: u32) -> Result<Self, RenderError> {
         let ctx = pollster::block_on(GpuContext::new(native_instance(), None, NO_ADAPTER_HINT))?;
-        let renderer = Renderer::new(&ctx.device, CAPTURE_FORMAT);
+        let renderer = Renderer::with_samples(&ctx.device, CAPTURE_FORMAT, samples);
         Ok(Self {
             ctx,
             renderer,
