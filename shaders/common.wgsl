@@ -54,23 +54,11 @@ struct SurfaceOut {
     @location(2) albedo: vec3<f32>,
     // x: checker tile, y: specular, z: deforming normal mode, w: 1 for jelly.
     @location(3) material: vec4<f32>,
-    // A deforming triangle's own normal (zero for static meshes): a jelly's light stops where
-    // it turns from the light, exactly where its shadow volume starts, so no lit-looking
-    // smooth normal meets the volume's hard edge.
-    @location(4) face_normal: vec3<f32>,
 };
 
 // The share of a surface's own light left after the fog between it and the eye.
 fn fog_transmittance(world: vec3<f32>) -> f32 {
     return exp(-globals.horizon.w * distance(world, globals.eye.xyz));
-}
-
-// On a jelly: 0 where its triangle faces away from `l`, rising to 1 within a few degrees.
-fn terminator(s: SurfaceOut, l: vec3<f32>) -> f32 {
-    if (!is_jelly(s)) {
-        return 1.0;
-    }
-    return smoothstep(0.0, 0.12, dot(normalize(s.face_normal), l));
 }
 
 fn is_jelly(s: SurfaceOut) -> bool {
@@ -98,7 +86,6 @@ fn surface_vertex(v: VertexIn, inst: InstanceIn) -> SurfaceOut {
     out.world_normal = normal_from_local(inst) * v.normal;
     out.albedo = inst.albedo.rgb;
     out.material = inst.material;
-    out.face_normal = vec3<f32>(0.0);
     return out;
 }
 
@@ -145,6 +132,5 @@ fn deform_surface_vertex(v: DeformVertexIn, inst: InstanceIn) -> SurfaceOut {
     out.world_normal = deform_normal(v, inst);
     out.albedo = inst.albedo.rgb;
     out.material = inst.material;
-    out.face_normal = cross(v.next - v.position, v.prev - v.position);
     return out;
 }

@@ -41,7 +41,6 @@ fn map_visibility(world: vec3<f32>, n: vec3<f32>) -> f32 {
     return textureSampleCompareLevel(face_maps, shadow_sampler, uv, i32(index) - 1, depth);
 }
 
-const JELLY_WRAP: f32 = 0.35;
 const JELLY_SHININESS: f32 = 120.0;
 
 @vertex
@@ -69,15 +68,12 @@ fn fs_main(s: SurfaceOut) -> @location(0) vec4<f32> {
     let v = normalize(globals.eye.xyz - s.world_pos);
     let h = normalize(l + v);
     let n_dot_l = dot(n, l);
-    var diffuse = max(n_dot_l, 0.0);
-    var shininess = SHININESS;
-    if (is_jelly(s)) {
-        // Wrapped diffuse: light bleeds past the terminator as it does through jelly.
-        diffuse = max((n_dot_l + JELLY_WRAP) / (1.0 + JELLY_WRAP), 0.0);
-        shininess = JELLY_SHININESS;
-    }
+    // Plain Lambert even on jelly: a wrapped term would light exactly the band where the
+    // stencil volume cuts along triangle edges, and show the cut as a saw-tooth.
+    let diffuse = max(n_dot_l, 0.0);
+    let shininess = select(SHININESS, JELLY_SHININESS, is_jelly(s));
     let specular = s.material.y * pow(max(dot(n, h), 0.0), shininess) * step(0.0, n_dot_l);
-    let visible = map_visibility(s.world_pos, n) * terminator(s, l) * fog_transmittance(s.world_pos);
+    let visible = map_visibility(s.world_pos, n) * fog_transmittance(s.world_pos);
     let radiance = light.radiance.rgb * attenuation * visible;
     return vec4<f32>((surface_albedo(s) * diffuse + specular) * radiance, 1.0);
 }

@@ -16,9 +16,21 @@ fn vs_main(@builtin(vertex_index) i: u32) -> SkyOut {
     return out;
 }
 
+// The exposure curve of tonemap.wgsl and its inverse: the gradient is mixed in displayed
+// colour, so a white horizon does not swamp a blue zenith (radiance grows without bound
+// towards white).
+fn shown(c: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(1.0) - exp(-c);
+}
+
+fn radiance(s: vec3<f32>) -> vec3<f32> {
+    return -log(vec3<f32>(1.0) - min(s, vec3<f32>(0.999)));
+}
+
 fn sky_colour(dir: vec3<f32>) -> vec3<f32> {
     let up = clamp(dir.y, 0.0, 1.0);
-    var c = mix(globals.horizon.rgb, globals.zenith.rgb, pow(up, 0.6));
+    let t = pow(up, 0.6);
+    var c = radiance(mix(shown(globals.horizon.rgb), shown(globals.zenith.rgb), t));
     // Below the horizon (beyond the ground's edge): the horizon, a little darker.
     c = c * mix(1.0, 0.85, smoothstep(0.0, 0.1, -dir.y));
     let towards_sun = max(dot(dir, globals.sun.xyz), 0.0);

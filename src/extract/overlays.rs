@@ -20,8 +20,8 @@ pub struct Overlays {
     pub quadtree: bool,
     /// The last substep's contacts: a magenta tick along the normal.
     pub contacts: bool,
-    /// The spring camera's spring, head to eye, cyan stretched / orange compressed, with a
-    /// white cross at its natural length.
+    /// The spring camera's spring, head to eye, cyan stretched / orange compressed, and a
+    /// white line from the eye to a white cross where the spring holds the camera at rest.
     pub camera_spring: bool,
 }
 
@@ -195,16 +195,22 @@ fn camera_spring(game: &Game, lines: &mut Vec<LineVertex>) {
         return;
     };
     let span = cam.pos - cam.target;
-    let Some(dir) = span.try_normalize() else {
+    if span.length_squared() < 1e-12 {
         return;
-    };
+    }
     let stretch = (span.length() - cam.length) / cam.length.max(1e-3);
     let color = match stretch >= 0.0 {
         true => CAMERA_STRETCHED,
         false => CAMERA_COMPRESSED,
     };
     push(lines, cam.target, cam.pos, color);
-    let rest = cam.target + dir * cam.length;
+    // Where the spring holds the camera at rest (its natural length, at the held pitch and
+    // yaw). The spring itself lies along the view ray, so from the camera's own view this
+    // anchor and the pull towards it are what shows while the camera lags.
+    let (sin_p, cos_p) = (libm::sinf(cam.pitch), libm::cosf(cam.pitch));
+    let (sin_y, cos_y) = (libm::sinf(cam.yaw), libm::cosf(cam.yaw));
+    let rest = cam.target + Vec3::new(cos_p * sin_y, sin_p, cos_p * cos_y) * cam.length;
+    push(lines, cam.pos, rest, SPRING_REST);
     for axis in [Vec3::X, Vec3::Y, Vec3::Z] {
         push(lines, rest - axis * 0.08, rest + axis * 0.08, SPRING_REST);
     }
@@ -245,13 +251,19 @@ mod tests {
         let CameraRig::Spring(cam) = &game.camera else {
             panic!("the level follows the player");
         };
-        // The spring, then a cross of three lines at its natural length.
-        assert_eq!(frame.lines.len(), 2 * 4);
+        // The spring, the pull towards the rest point, then a cross of three lines there.
+        assert_eq!(frame.lines.len(), 2 * 5);
         assert_eq!(frame.lines[0].position, cam.target.to_array());
         assert_eq!(frame.lines[1].position, cam.pos.to_array());
-        let cross = Vec3::from_array(frame.lines[2].position)
-            .lerp(Vec3::from_array(frame.lines[3].position), 0.5);
-        assert!((cross.distance(cam.target) - cam.length).abs() < 1e-4);
+        assert_eq!(frame.lines[2].position, cam.pos.to_array());
+        let rest = Vec3::from_array(frame.lines[3].position);
+        assert!((rest.distance(cam.target) - cam.length).abs() < 1e-4);
+        let cross = Vec3::from_array(frame.lines[4].position)
+            .lerp(Vec3::from_array(frame.lines[5].position), 0.5);
+        assert!(cross.distance(rest) < 1e-5);
+        // Held at its pitch: the rest point is above the head by length * sin(pitch).
+        let rise = (rest.y - cam.target.y) / cam.length;
+        assert!((rise - cam.pitch.sin()).abs() < 1e-4, "{rise} vs {}", cam.pitch.sin());
         // Off again: no lines, no cost.
         extract_overlays(&game, Overlays::default(), &mut frame);
         assert!(frame.lines.is_empty());

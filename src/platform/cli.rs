@@ -18,7 +18,7 @@ const USAGE: &str = "usage:
   wobble hash [--steps N] [--scene NAME|FILE.json]
       the physics determinism hash (the page's wobble.physicsHash(N) must print the same);
       with --scene, the game's state hash after N steps (wobble.sceneHash(NAME, N))
-  wobble render-bench [--scenes a,b] [--frames N] [--size WxH] [--steps N] [--out FILE.md]
+  wobble render-bench [--scenes a,b] [--frames N] [--size WxH] [--steps N] [--msaa 4|1] [--out FILE.md]
       GPU ms per pass and wall ms per frame of each scene, shadow volumes and shadow maps
   wobble peers cloth --n N --k K --substeps S --iterations I --tethers 0|1 [--runs R] [--frames F]
   wobble peers sphere|heap [--runs R] [--frames F]
@@ -126,11 +126,10 @@ fn screenshot(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
     let mode = shadow_mode(flags)?;
     let overlays = Overlays::parse(flags.get("overlays").unwrap_or("none"))
         .map_err(|e| format!("--overlays: {e}"))?;
-    let samples = match flags.get("msaa").unwrap_or("4") {
-        "4" => 4,
-        "1" => 1,
-        other => return Err(format!("--msaa `{other}` must be 4 or 1")),
-    };
+    let samples = msaa(flags)?;
+    if !out.to_ascii_lowercase().ends_with(".png") {
+        return Err(format!("--out `{out}`: screenshots are written as PNG (end the name in .png)"));
+    }
     let mut headless = Headless::with_samples(samples).map_err(|e| e.to_string())?;
     headless.renderer_mut().set_shadow_mode(mode);
     headless.set_overlays(overlays);
@@ -149,6 +148,14 @@ fn screenshot(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
     Ok(())
 }
 
+fn msaa(flags: &Flags<'_>) -> Result<u32, String> {
+    match flags.get("msaa").unwrap_or("4") {
+        "4" => Ok(4),
+        "1" => Ok(1),
+        other => Err(format!("--msaa `{other}` must be 4 or 1")),
+    }
+}
+
 fn render_bench_cmd(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
     let flags = flags.as_ref().map_err(Clone::clone)?;
     let scenes = match flags.get("scenes") {
@@ -160,6 +167,7 @@ fn render_bench_cmd(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
         frames: flags.number("frames")?.unwrap_or(20),
         size: parse_size(flags.get("size").unwrap_or("1280x720"))?,
         steps: flags.number("steps")?.unwrap_or(120),
+        samples: msaa(flags)?,
     };
     let report = render_bench(&options)?;
     print!("{report}");

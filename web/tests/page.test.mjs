@@ -165,13 +165,14 @@ test('held keys walk the player in the level', async () => {
     const first = await waitForStats(browser.page, (s) => s.frame >= 3 && s.player?.onGround);
     assert.equal(first.error, undefined, `page error: ${first.error}`);
     await browser.page.keyboard.down('KeyW');
-    await browser.page.waitForTimeout(1500);
+    // 1.5 s of simulated time, however slowly the software renderer draws the frames.
+    await waitForStats(browser.page, new Function(`return (s) => s.steps >= ${first.steps + 180}`)());
     await browser.page.keyboard.up('KeyW');
     const stats = await browser.page.evaluate(() => window.wobble.stats());
     const moved = stats.player;
     // The camera starts behind the player, looking along -z: W walks it that way.
     const dz = moved.z - first.player.z;
-    console.log(`W held 1.5 s: the player moved ${dz.toFixed(2)} m along z (${first.steps} steps in);` +
+    console.log(`W held for 1.5 s of game time: the player moved ${dz.toFixed(2)} m along z (${first.steps} steps in);` +
       ` level physics ${stats.physicsMs.toFixed(2)} ms per 1/120 s step in the page`);
     assert.ok(dz < -0.5, `the player moved only ${dz} m`);
     // F throws a ball; R puts everything back where the scene starts.
@@ -256,11 +257,11 @@ test('a gamepad walks the player with its left stick and jumps with A', async ()
     await page.goto(`${BASE_URL}?scene=level`);
     const first = await waitForStats(page, (s) => s.frame >= 3 && s.player?.onGround);
     await page.evaluate(() => { window.testPad.axes[1] = -1; });
-    await page.waitForTimeout(1500);
+    await waitForStats(page, new Function(`return (s) => s.steps >= ${first.steps + 180}`)());
     await page.evaluate(() => { window.testPad.axes[1] = 0; });
     const moved = (await page.evaluate(() => window.wobble.stats())).player;
     const dz = moved.z - first.player.z;
-    console.log(`gamepad stick forward 1.5 s: the player moved ${dz.toFixed(2)} m along z`);
+    console.log(`gamepad stick forward for 1.5 s of game time: the player moved ${dz.toFixed(2)} m along z`);
     assert.ok(dz < -0.5, `the player moved only ${dz} m`);
     await waitForStats(page, (s) => s.player.onGround);
     await page.evaluate(() => { window.testPad.buttons[0].pressed = true; });
@@ -284,11 +285,11 @@ test('touch: a stick on the left half walks the player, the Jump button jumps', 
     // A finger lands at (100, 200) and pushes the stick up 70 px (past its 60 px edge).
     await touch('touchStart', [{ x: 100, y: 200, id: 1 }]);
     for (let y = 190; y >= 130; y -= 10) await touch('touchMove', [{ x: 100, y, id: 1 }]);
-    await page.waitForTimeout(1500);
+    await waitForStats(page, new Function(`return (s) => s.steps >= ${first.steps + 180}`)());
     await touch('touchEnd', []);
     const moved = (await page.evaluate(() => window.wobble.stats())).player;
     const dz = moved.z - first.player.z;
-    console.log(`touch stick forward 1.5 s: the player moved ${dz.toFixed(2)} m along z`);
+    console.log(`touch stick forward for 1.5 s of game time: the player moved ${dz.toFixed(2)} m along z`);
     assert.ok(dz < -0.5, `the player moved only ${dz} m`);
     const jump = page.locator('.wobble-jump');
     assert.equal(await jump.isVisible(), true, 'the Jump button shows once the canvas is touched');

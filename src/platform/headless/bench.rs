@@ -32,6 +32,8 @@ pub struct BenchOptions {
     pub size: (u32, u32),
     /// Fixed steps run before timing (bodies have landed and deformed).
     pub steps: u32,
+    /// Samples per pixel, 4 or 1.
+    pub samples: u32,
 }
 
 fn median(values: &mut [f64]) -> f64 {
@@ -67,16 +69,20 @@ fn geometry(headless: &Headless, frame: &ExtractedFrame) -> (usize, usize, usize
 pub fn render_bench(options: &BenchOptions) -> Result<String, String> {
     let err = |e: RenderError| e.to_string();
     let mut out = String::new();
-    let mut headless = Headless::new().map_err(err)?;
+    if options.frames == 0 {
+        return Err("render-bench: --frames must be at least 1".into());
+    }
+    let mut headless = Headless::with_samples(options.samples).map_err(err)?;
     let timed = headless
         .renderer
         .enable_pass_timing(&headless.ctx.device, &headless.ctx.queue);
     let (w, h) = options.size;
     let _ = writeln!(
         out,
-        "Adapter: {} on {}; {w}x{h}; median of {} frames after {} steps. GPU ms per pass{}.\n",
+        "Adapter: {} on {}; {w}x{h}, {}x MSAA; median of {} frames after {} steps. GPU ms per pass{}.\n",
         headless.ctx.adapter_name(),
         headless.ctx.backend_name(),
+        headless.renderer.samples(),
         options.frames,
         options.steps,
         if timed {
