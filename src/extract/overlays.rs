@@ -263,7 +263,11 @@ mod tests {
         assert!(cross.distance(rest) < 1e-5);
         // Held at its pitch: the rest point is above the head by length * sin(pitch).
         let rise = (rest.y - cam.target.y) / cam.length;
-        assert!((rise - cam.pitch.sin()).abs() < 1e-4, "{rise} vs {}", cam.pitch.sin());
+        assert!(
+            (rise - cam.pitch.sin()).abs() < 1e-4,
+            "{rise} vs {}",
+            cam.pitch.sin()
+        );
         // Off again: no lines, no cost.
         extract_overlays(&game, Overlays::default(), &mut frame);
         assert!(frame.lines.is_empty());

@@ -128,7 +128,9 @@ fn screenshot(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
         .map_err(|e| format!("--overlays: {e}"))?;
     let samples = msaa(flags)?;
     if !out.to_ascii_lowercase().ends_with(".png") {
-        return Err(format!("--out `{out}`: screenshots are written as PNG (end the name in .png)"));
+        return Err(format!(
+            "--out `{out}`: screenshots are written as PNG (end the name in .png)"
+        ));
     }
     let mut headless = Headless::with_samples(samples).map_err(|e| e.to_string())?;
     headless.renderer_mut().set_shadow_mode(mode);
