@@ -1,9 +1,8 @@
 //! Debug overlay lines: two pipelines (hidden parts dimmed, visible parts full) over one
 //! vertex buffer that grows only when a frame has more lines than ever before.
 
-use super::pipelines::scene_multisample;
+use super::pipelines::{overlay_pipeline, OverlayDesc};
 use super::shaders;
-use super::targets::{DEPTH_FORMAT, HDR_FORMAT};
 use crate::extract::LineVertex;
 
 const LINE_ATTRIBUTES: [wgpu::VertexAttribute; 2] =
@@ -25,47 +24,26 @@ fn line_pipeline(
     hidden: bool,
     samples: u32,
 ) -> wgpu::RenderPipeline {
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(if hidden { "lines hidden" } else { "lines" }),
-        layout: Some(layout),
-        vertex: wgpu::VertexState {
+    overlay_pipeline(
+        device,
+        &OverlayDesc {
+            label: if hidden { "lines hidden" } else { "lines" },
+            layout,
             module,
-            entry_point: Some("vs_main"),
-            compilation_options: Default::default(),
+            fragment: if hidden { "fs_hidden" } else { "fs_visible" },
             buffers: &[Some(wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<LineVertex>() as u64,
                 step_mode: wgpu::VertexStepMode::Vertex,
                 attributes: &LINE_ATTRIBUTES,
             })],
-        },
-        primitive: wgpu::PrimitiveState {
             topology: wgpu::PrimitiveTopology::LineList,
-            ..Default::default()
-        },
-        depth_stencil: Some(wgpu::DepthStencilState {
-            format: DEPTH_FORMAT,
-            depth_write_enabled: Some(false),
-            depth_compare: Some(match hidden {
+            depth_compare: match hidden {
                 true => wgpu::CompareFunction::Greater,
                 false => wgpu::CompareFunction::LessEqual,
-            }),
-            stencil: wgpu::StencilState::default(),
-            bias: wgpu::DepthBiasState::default(),
-        }),
-        multisample: scene_multisample(samples),
-        fragment: Some(wgpu::FragmentState {
-            module,
-            entry_point: Some(if hidden { "fs_hidden" } else { "fs_visible" }),
-            compilation_options: Default::default(),
-            targets: &[Some(wgpu::ColorTargetState {
-                format: HDR_FORMAT,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
+            },
+            samples,
+        },
+    )
 }
 
 impl LineGpu {

@@ -262,34 +262,44 @@ impl Pipelines {
     }
 }
 
-fn sky_pipeline(
-    device: &wgpu::Device,
-    layout: &wgpu::PipelineLayout,
-    samples: u32,
-) -> wgpu::RenderPipeline {
-    let module = shaders::scene_module(device, "sky.wgsl", shaders::SKY);
+/// A pipeline that draws over the scene into the HDR target without writing depth: the sky
+/// and the debug lines.
+pub(super) struct OverlayDesc<'a> {
+    pub label: &'a str,
+    pub layout: &'a wgpu::PipelineLayout,
+    pub module: &'a wgpu::ShaderModule,
+    pub fragment: &'a str,
+    pub buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
+    pub topology: wgpu::PrimitiveTopology,
+    pub depth_compare: wgpu::CompareFunction,
+    pub samples: u32,
+}
+
+pub(super) fn overlay_pipeline(device: &wgpu::Device, d: &OverlayDesc<'_>) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("sky"),
-        layout: Some(layout),
+        label: Some(d.label),
+        layout: Some(d.layout),
         vertex: wgpu::VertexState {
-            module: &module,
+            module: d.module,
             entry_point: Some("vs_main"),
             compilation_options: Default::default(),
-            buffers: &[],
+            buffers: d.buffers,
         },
-        primitive: wgpu::PrimitiveState::default(),
+        primitive: wgpu::PrimitiveState {
+            topology: d.topology,
+            ..Default::default()
+        },
         depth_stencil: Some(wgpu::DepthStencilState {
             format: DEPTH_FORMAT,
             depth_write_enabled: Some(false),
-            // The sky sits at depth 1: only still-cleared samples pass.
-            depth_compare: Some(wgpu::CompareFunction::LessEqual),
+            depth_compare: Some(d.depth_compare),
             stencil: wgpu::StencilState::default(),
             bias: wgpu::DepthBiasState::default(),
         }),
-        multisample: scene_multisample(samples),
+        multisample: scene_multisample(d.samples),
         fragment: Some(wgpu::FragmentState {
-            module: &module,
-            entry_point: Some("fs_main"),
+            module: d.module,
+            entry_point: Some(d.fragment),
             compilation_options: Default::default(),
             targets: &[Some(wgpu::ColorTargetState {
                 format: HDR_FORMAT,
@@ -300,6 +310,28 @@ fn sky_pipeline(
         multiview_mask: None,
         cache: None,
     })
+}
+
+fn sky_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    samples: u32,
+) -> wgpu::RenderPipeline {
+    let module = shaders::scene_module(device, "sky.wgsl", shaders::SKY);
+    overlay_pipeline(
+        device,
+        &OverlayDesc {
+            label: "sky",
+            layout,
+            module: &module,
+            fragment: "fs_main",
+            buffers: &[],
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            // The sky sits at depth 1: only still-cleared samples pass.
+            depth_compare: wgpu::CompareFunction::LessEqual,
+            samples,
+        },
+    )
 }
 
 fn tonemap_pipeline(
