@@ -41,6 +41,8 @@ fn every_setting_accepts_its_own_value_and_rejects_nonsense() {
     for (key, bad) in [
         ("substeps", "0"),
         ("substeps", "NaN"),
+        ("substeps", "2.5"),
+        ("substeps", ""),
         ("gravity", "inf"),
         ("clamp", "5"),
         ("jelly.volume.stiffness", "-1"),

@@ -385,8 +385,10 @@ fn the_huds_gpu_time_arrives_without_waiting() {
     let scene = load_scene("jelly").unwrap_or_else(|e| panic!("{e}"));
     let app = wobble::app::App::new(scene, wobble::app::LoopConfig::default())
         .unwrap_or_else(|e| panic!("{e}"));
-    let mut arrived = None;
-    for frame in 0..20 {
+    let mut app = app;
+    let mut readings = Vec::new();
+    for _ in 0..40 {
+        app.step(1);
         headless
             .capture(&app, 160, 90)
             .unwrap_or_else(|e| panic!("capture failed: {e}"));
@@ -395,13 +397,19 @@ fn the_huds_gpu_time_arrives_without_waiting() {
             .poll(wgpu::PollType::Poll)
             .unwrap_or_else(|e| panic!("{e}"));
         if let Some(ms) = headless.renderer_mut().gpu_ms() {
-            arrived = Some((frame, ms));
-            break;
+            if readings.last() != Some(&ms) {
+                readings.push(ms);
+            }
         }
     }
-    let (frame, ms) = arrived.expect("a frame's GPU time comes back within 20 frames");
-    println!("GPU time {ms:.3} ms, back after {frame} frames");
-    assert!(ms > 0.0 && ms.is_finite());
+    println!("GPU times over 40 frames: {readings:?}");
+    // Not one reading frozen in place: new frames' times keep arriving.
+    assert!(
+        readings.len() >= 5,
+        "only {} readings arrived",
+        readings.len()
+    );
+    assert!(readings.iter().all(|ms| *ms > 0.0 && ms.is_finite()));
 }
 
 #[test]

@@ -62,9 +62,24 @@ function choiceControl(options, value, onChange) {
 }
 
 /** A collapsible panel in `container`: simulation, springs, camera spring, overlays, shadows,
- *  pause / step / reset. Errors from a rejected value show under the panel. */
+ *  pause / step / reset. It re-reads the settings four times a second (and after every change),
+ *  so keys, code and rejected values never leave it showing a value that is not in force;
+ *  errors from a rejected value show at its top. */
 export function attachPanel(container, wobble) {
   const error = element('div', { className: 'wobble-error', role: 'status' });
+  const controls = new Map();
+  const refresh = () => {
+    const stats = wobble.stats();
+    for (const p of wobble.params()) {
+      const control = controls.get(p.key);
+      if (!control || control === document.activeElement) continue;
+      if (control.type === 'checkbox') control.checked = p.value === '1';
+      else control.value = p.value;
+    }
+    const shadows = controls.get('shadows');
+    if (shadows !== document.activeElement) shadows.value = stats.shadows;
+    pause.textContent = stats.paused ? 'Resume' : 'Pause';
+  };
   const report = (action) => {
     try {
       action();
@@ -72,6 +87,7 @@ export function attachPanel(container, wobble) {
     } catch (e) {
       error.textContent = String(e?.message ?? e);
     }
+    refresh();
   };
   const groups = new Map();
   const group = (name) => {
@@ -92,15 +108,16 @@ export function attachPanel(container, wobble) {
       control = numberControl(wobble, p, report);
     }
     control.dataset.key = p.key;
+    controls.set(p.key, control);
     group(name).append(labelled(text, control));
   }
   const shadows = choiceControl(SHADOWS, wobble.stats().shadows, (v) => report(() => wobble.setShadowMode(v)));
   shadows.dataset.key = 'shadows';
+  controls.set('shadows', shadows);
   group('simulation').append(labelled('shadows', shadows));
   const pause = element('button', { type: 'button', textContent: 'Pause' });
   pause.dataset.key = 'pause';
-  const sync = () => { pause.textContent = wobble.stats().paused ? 'Resume' : 'Pause'; };
-  pause.addEventListener('click', () => { wobble.setPaused(!wobble.stats().paused); sync(); });
+  pause.addEventListener('click', () => report(() => wobble.setPaused(!wobble.stats().paused)));
   const step = element('button', { type: 'button', textContent: 'Step' });
   step.dataset.key = 'step';
   step.addEventListener('click', () => wobble.step());
@@ -109,10 +126,13 @@ export function attachPanel(container, wobble) {
   reset.addEventListener('click', () => report(() => wobble.reset()));
   const buttons = element('div', { className: 'wobble-buttons' }, [pause, step, reset]);
   const panel = element('details', { className: 'wobble-panel' }, [
-    element('summary', { textContent: 'Controls' }), buttons, ...groups.values(), error,
+    element('summary', { textContent: 'Controls' }), buttons, error, ...groups.values(),
   ]);
   // Typing into the panel must not drive the player.
   panel.addEventListener('keydown', (e) => e.stopPropagation());
+  // A field left after a rejected value shows the value in force again.
+  panel.addEventListener('focusout', () => setTimeout(refresh, 0));
   container.append(panel);
-  return { panel, sync };
+  const timer = setInterval(refresh, 250);
+  return { panel, refresh, stop: () => clearInterval(timer) };
 }

@@ -11,7 +11,7 @@ impl App {
         let mut out = self.tuning.params(&self.game);
         out.push(Param {
             key: "clamp".into(),
-            value: format!("{}", self.clock.config.max_frame_dt),
+            value: format!("{}", self.clock.config.max_frame_dt as f32),
             kind: ParamKind::Number {
                 min: 0.01,
                 max: 1.0,

@@ -84,6 +84,9 @@ pub struct Tuning {
 
 /// Parses `value` as a number within `min..=max` for `key`.
 pub fn number_within(key: &str, value: &str, min: f64, max: f64) -> Result<f64, String> {
+    if value.trim().is_empty() {
+        return Err(format!("`{key}` needs a number within {min}..={max}"));
+    }
     let v: f64 = value
         .trim()
         .parse()
@@ -94,7 +97,8 @@ pub fn number_within(key: &str, value: &str, min: f64, max: f64) -> Result<f64, 
     }
 }
 
-fn number(key: String, value: f64, min: f64, max: f64, step: f64) -> Param {
+/// `value` is shown as the f32 it is (9.81, not 9.8100004196).
+fn number(key: String, value: f32, min: f64, max: f64, step: f64) -> Param {
     Param {
         key,
         value: format!("{value}"),
@@ -124,10 +128,10 @@ impl Tuning {
                     options: INTEGRATOR_NAMES.to_vec(),
                 },
             },
-            number("substeps".into(), f64::from(step.substeps), 1.0, 64.0, 1.0),
+            number("substeps".into(), step.substeps as f32, 1.0, 64.0, 1.0),
             number(
                 "gravity".into(),
-                f64::from(step.environment.gravity.y),
+                step.environment.gravity.y,
                 -30.0,
                 30.0,
                 0.1,
@@ -139,20 +143,8 @@ impl Tuning {
         ] {
             for (name, s) in names.iter().zip(scales) {
                 let key = |field: &str| format!("{group}.{name}.{field}");
-                out.push(number(
-                    key("stiffness"),
-                    f64::from(s.stiffness),
-                    0.0,
-                    100.0,
-                    0.05,
-                ));
-                out.push(number(
-                    key("damping"),
-                    f64::from(s.damping),
-                    0.0,
-                    100.0,
-                    0.05,
-                ));
+                out.push(number(key("stiffness"), s.stiffness, 0.0, 100.0, 0.05));
+                out.push(number(key("damping"), s.damping, 0.0, 100.0, 0.05));
             }
         }
         if let CameraRig::Spring(cam) = &game.camera {
@@ -166,13 +158,7 @@ impl Tuning {
                 d.friction,
             ];
             for ((name, min, max, step), v) in CAMERA_RANGES.into_iter().zip(values) {
-                out.push(number(
-                    format!("camera.{name}"),
-                    f64::from(v),
-                    min,
-                    max,
-                    step,
-                ));
+                out.push(number(format!("camera.{name}"), v, min, max, step));
             }
         }
         out
@@ -194,7 +180,13 @@ impl Tuning {
                         )
                     })?;
             }
-            "substeps" => config.step.substeps = number_within(key, value, 1.0, 64.0)? as u32,
+            "substeps" => {
+                let n = number_within(key, value, 1.0, 64.0)?;
+                if n.fract() != 0.0 {
+                    return Err(format!("`substeps` must be a whole number, got {value}"));
+                }
+                config.step.substeps = n as u32;
+            }
             "gravity" => {
                 config.step.environment.gravity.y = number_within(key, value, -30.0, 30.0)? as f32
             }

@@ -303,9 +303,11 @@ impl Renderer {
         self.stats = PassStats::default();
         if let Some(t) = &mut self.timer {
             if self.timer_async {
-                // Some adapters (SwiftShader) answer every timestamp with zero: then the HUD
-                // falls back to CPU time rather than show 0 ms.
-                self.gpu_ms = t.take_total().filter(|&ms| ms > 0.0).or(self.gpu_ms);
+                // Some adapters (SwiftShader) answer timestamps with zero: such a reading
+                // clears the number, so the HUD shows CPU time rather than 0 ms or a stale one.
+                if let Some(ms) = t.take_total() {
+                    self.gpu_ms = (ms > 0.0).then_some(ms);
+                }
             }
             t.begin_frame();
         }

@@ -224,6 +224,10 @@ test('the panel changes settings, rejects bad ones, pauses, steps and turns on o
     assert.equal(await value('substeps'), '12', 'a rejected value changes nothing');
     await page.locator('[data-key="integrator"]').selectOption('implicit_euler');
     assert.equal(await value('integrator'), 'implicit_euler');
+    // Changed from code (or a key): the panel follows within a refresh.
+    await page.evaluate(() => window.wobble.setParam('gravity', 2));
+    await page.waitForFunction(() => document.querySelector('[data-key="gravity"]').value === '2');
+    await page.evaluate(() => window.wobble.setParam('gravity', -9.81));
 
     await page.locator('[data-key="pause"]').click();
     const paused = await waitForStats(page, (s) => s.paused);
