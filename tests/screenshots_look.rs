@@ -14,14 +14,22 @@ fn capture(scene: SceneDesc, steps: u32, size: (u32, u32)) -> RgbaImage {
     capture_samples(scene, steps, size, 4)
 }
 
-fn capture_samples(
+fn capture_samples(scene: SceneDesc, steps: u32, size: (u32, u32), samples: u32) -> RgbaImage {
+    render(&mut headless(samples), scene, steps, size)
+}
+
+/// A device and renderer; no adapter fails the test.
+fn headless(samples: u32) -> Headless {
+    Headless::with_samples(samples)
+        .unwrap_or_else(|e| panic!("screenshot tests need a GPU adapter: {e}"))
+}
+
+fn render(
+    headless: &mut Headless,
     scene: SceneDesc,
     steps: u32,
     (width, height): (u32, u32),
-    samples: u32,
 ) -> RgbaImage {
-    let mut headless = Headless::with_samples(samples)
-        .unwrap_or_else(|e| panic!("screenshot tests need a GPU adapter: {e}"));
     headless
         .render_scene(scene, steps, width, height)
         .unwrap_or_else(|e| panic!("capture failed: {e}"))
@@ -330,12 +338,9 @@ type HueTest = fn([f32; 3]) -> bool;
 
 fn capture_with(scene_name: &str, steps: u32, overlays: Overlays) -> RgbaImage {
     let scene = load_scene(scene_name).unwrap_or_else(|e| panic!("{e}"));
-    let mut headless =
-        Headless::new().unwrap_or_else(|e| panic!("screenshot tests need a GPU adapter: {e}"));
+    let mut headless = headless(4);
     headless.set_overlays(overlays);
-    headless
-        .render_scene(scene, steps, 320, 180)
-        .unwrap_or_else(|e| panic!("capture failed: {e}"))
+    render(&mut headless, scene, steps, (320, 180))
 }
 
 #[test]
@@ -375,17 +380,15 @@ fn each_debug_overlay_draws_lines_of_its_own_colour() {
 
 #[test]
 fn the_huds_gpu_time_arrives_without_waiting() {
-    let mut headless =
-        Headless::new().unwrap_or_else(|e| panic!("screenshot tests need a GPU adapter: {e}"));
+    let mut headless = headless(4);
     let (device, queue) = (headless.ctx.device.clone(), headless.ctx.queue.clone());
     assert!(
         headless.renderer_mut().enable_gpu_ms(&device, &queue),
         "lavapipe and desktop GPUs offer timestamp queries"
     );
     let scene = load_scene("jelly").unwrap_or_else(|e| panic!("{e}"));
-    let app = wobble::app::App::new(scene, wobble::app::LoopConfig::default())
+    let mut app = wobble::app::App::new(scene, wobble::app::LoopConfig::default())
         .unwrap_or_else(|e| panic!("{e}"));
-    let mut app = app;
     let mut readings = Vec::new();
     for _ in 0..40 {
         app.step(1);
@@ -424,11 +427,8 @@ fn what_a_frame_does_not_need_is_skipped_and_counted() {
         "ground": { "half_size": 200.0, "color": [0.5, 0.5, 0.5], "tile": 1.0 },
         "boxes": [ { "centre": [0, 0.5, 0], "half_extents": [0.5, 0.5, 0.5], "color": [0.8, 0.4, 0.2] },
                    { "centre": [0, 0.5, 150.0], "half_extents": [0.5, 0.5, 0.5], "color": [0.8, 0.4, 0.2] } ] }"#;
-    let mut headless =
-        Headless::new().unwrap_or_else(|e| panic!("screenshot tests need a GPU adapter: {e}"));
-    headless
-        .render_scene(scene(json), 0, 160, 90)
-        .unwrap_or_else(|e| panic!("capture failed: {e}"));
+    let mut headless = headless(4);
+    render(&mut headless, scene(json), 0, (160, 90));
     let stats = *headless.renderer_mut().stats();
     println!("{stats:?}");
     assert_eq!(stats.lights_drawn, 1, "only the sun lights the view");
