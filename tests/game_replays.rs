@@ -1,4 +1,4 @@
-//! The game played by recorded input (`tests/replays/*.json`): the player is stopped by walls,
+//! The game played by recorded input (`assets/replays/*.json`): the player is stopped by walls,
 //! walks up the hill, stands on a jelly that squashes under it, pushes a jelly along, bounces
 //! on the cloth trampoline; the spring camera keeps its distance from every surface and keeps
 //! the player in sight.
@@ -18,7 +18,7 @@ struct Played {
 }
 
 fn play(name: &str, sample: impl Fn(&Game) -> f32) -> Played {
-    let path = format!("{}/tests/replays/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    let path = format!("{}/assets/replays/{name}.json", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(&path).expect("replay file reads");
     let replay = Replay::parse(&path, &text).expect("replay parses");
     let scene = replay.scene.clone().expect("replay names its scene");

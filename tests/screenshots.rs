@@ -1,8 +1,8 @@
 //! Screenshot tests: native captures against `tests/reference/*.png`, compared with FLIP
-//! (see `support/reference.rs`). No GPU adapter is a failure, never a skip.
+//! (see `common/reference.rs`). No GPU adapter is a failure, never a skip.
 
-#[path = "support/reference.rs"]
-mod reference;
+mod common;
+use common::reference;
 
 use image::RgbaImage;
 use wobble::platform::headless::{flip_compare, Headless};

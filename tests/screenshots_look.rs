@@ -2,8 +2,8 @@
 //! the sky gradient, distance fog, the jelly's rim, and the level's flag without dark specks.
 //! Each asserts a measured property of the capture, not only its likeness to a reference.
 
-#[path = "support/reference.rs"]
-mod reference;
+mod common;
+use common::reference;
 
 use image::RgbaImage;
 use wobble::extract::Overlays;

@@ -1,13 +1,13 @@
 //! Once a scene runs, a world step allocates nothing (scratch buffers are owned by the world).
 
-mod world_common;
+mod common;
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use common::world::{soft_cube, world_with_ground};
 use glam::Vec3;
 use wobble::physics::world::{Material, SphereDesc, WorldConfig};
-use world_common::{soft_cube, world_with_ground};
 
 struct Counting;
 

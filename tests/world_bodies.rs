@@ -1,11 +1,11 @@
 //! Body against body: soft bodies against each other, against balls and the player's capsule.
 
-mod world_common;
+mod common;
 
+use common::world::{centroid, convex_penetration, soft_cube, world_with_ground};
 use glam::Vec3;
 use wobble::physics::world::{closest_on_segment, CapsuleDesc, Material, World, WorldConfig};
 use wobble::physics::{Environment, StepConfig};
-use world_common::{centroid, convex_penetration, soft_cube, world_with_ground};
 
 const DT: f32 = 1.0 / 60.0;
 

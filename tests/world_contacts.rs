@@ -1,7 +1,8 @@
 //! Contacts against terrain, walls and balls: nothing passes through, nothing gains energy.
 
-mod world_common;
+mod common;
 
+use common::world::{cube_mesh, soft_cube, world_with_ground};
 use glam::{Vec2, Vec3};
 use wobble::physics::world::{
     DeformableDesc, HeightfieldDesc, Material, PlaneDesc, SphereDesc, TriMeshDesc, World,
@@ -10,7 +11,6 @@ use wobble::physics::world::{
 use wobble::physics::{
     build_cloth, build_soft_body, ClothDesc, Environment, SoftBodyDesc, StepConfig,
 };
-use world_common::{cube_mesh, soft_cube, world_with_ground};
 
 const DT: f32 = 1.0 / 60.0;
 
@@ -283,15 +283,15 @@ fn slide_on_ramp(friction: f32) -> f32 {
     let skin = 0.005;
     let centre = turn * Vec3::new(0.0, 0.25 + 2.0 * skin, 0.0);
     let cube = world
-        .add_deformable(world_common::soft_cube_turned(
+        .add_deformable(common::world::soft_cube_turned(
             0.5, centre, turn, skin, material,
         ))
         .expect("cube");
-    let start = world_common::centroid(&world, cube);
+    let start = common::world::centroid(&world, cube);
     for _ in 0..180 {
         world.step(DT).expect("step");
     }
-    (world_common::centroid(&world, cube) - start).length()
+    (common::world::centroid(&world, cube) - start).length()
 }
 
 #[test]
@@ -338,11 +338,11 @@ fn soft_cube_dropped_over_a_table_edge_never_enters_the_table() {
         for k in 0..=200 {
             let z = -1.0 + 0.01 * k as f32;
             for edge in [Vec3::new(0.0, 0.5, z), Vec3::new(-2.0, 0.5, z)] {
-                poke = poke.max(world_common::point_depth(&world, cube, edge));
+                poke = poke.max(common::world::point_depth(&world, cube, edge));
             }
         }
     }
-    let end = world_common::centroid(&world, cube);
+    let end = common::world::centroid(&world, cube);
     println!(
         "table edge: deepest particle inside the table {worst:.4} m; deepest the table edge \
          poked into the cube {poke:.4} m; cube ends at {end}"

@@ -1,10 +1,10 @@
 //! Resting contact: stacks stay stacked, piles fall asleep.
 
-mod world_common;
+mod common;
 
+use common::world::{centroid, convex_penetration, soft_cube, surface_gap, world_with_ground};
 use glam::Vec3;
 use wobble::physics::world::{BodyHandle, Material, SphereDesc, WorldConfig};
-use world_common::{centroid, convex_penetration, soft_cube, surface_gap, world_with_ground};
 
 const SIZE: f32 = 0.5;
 const SKIN: f32 = 0.005;

@@ -2,13 +2,13 @@
 //! step: no particle crosses a wall of any thickness at any speed, a thin slab never impales a
 //! falling cube, contacts never add energy, and a stack of cubes settles and sleeps.
 
-mod world_common;
+mod common;
 
+use common::world::world_with_ground;
 use glam::{Quat, Vec3};
 use wobble::game::{add_jelly, box_collider};
 use wobble::physics::world::{BodyHandle, Material, TriMeshDesc, World, WorldConfig};
 use wobble::scene::{BoxDesc, JellyDesc, JellyShape, NormalMode};
-use world_common::world_with_ground;
 
 /// The game jelly's contact skin (metres).
 const SKIN: f32 = 0.02;

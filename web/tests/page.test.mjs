@@ -194,7 +194,7 @@ test('a replay played in the page gives the native state hash', async () => {
   try {
     await browser.page.goto(`${BASE_URL}?scene=basic`);
     await waitForStats(browser.page, (s) => s.frame >= 1);
-    const file = 'tests/replays/jump-onto-jelly.json';
+    const file = 'assets/replays/jump-onto-jelly.json';
     const wasm = await browser.page.evaluate((url) => window.wobble.replay(url), file);
     const repoFile = join(dirname(fileURLToPath(import.meta.url)), '..', '..', file);
     const native = execFileSync(BIN, ['replay', '--input', repoFile], { encoding: 'utf8' }).trim();

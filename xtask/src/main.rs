@@ -7,14 +7,17 @@ mod setup;
 mod test;
 mod wasm;
 
+use std::net::{IpAddr, Ipv4Addr};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 const USAGE: &str = "usage: cargo xtask <command>
-  play [--port N] [--no-build]   build the wasm (release) and serve the page on 127.0.0.1
+  play [--port N] [--host IP] [--no-build]
+                                 build the wasm (release) and serve the page on 127.0.0.1
   test [--update-references]     install what is missing, then fmt, clippy (native + wasm32),
                                  cargo test, the wasm build and the browser tests
-  serve [--port N]               serve the repository root without building
+  serve [--port N] [--host IP]   serve the page (index.html, web/, pkg/, assets/, examples/)
+                                 without building
   lab [--quick]                  run the physics accuracy lab into docs/lab
   bench [--springs-only]         the criterion benchmarks, then spring evaluations per second
                                  native and in node's wasm with and without SIMD (docs/springs.md)
@@ -24,15 +27,10 @@ const USAGE: &str = "usage: cargo xtask <command>
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let flag = |name: &str| args.iter().any(|a| a == name);
-    let port = match option_value(&args, "--port").map(|p| p.parse::<u16>()) {
-        None => Ok(8000),
-        Some(Ok(p)) => Ok(p),
-        Some(Err(_)) => Err("--port must be a number in 0..=65535".to_owned()),
-    };
-    let result = match (args.first().map(String::as_str), port) {
+    let result = match (args.first().map(String::as_str), listen_address(&args)) {
         (_, Err(e)) => Err(e),
-        (Some("play"), Ok(port)) => play(port, flag("--no-build")),
-        (Some("serve"), Ok(port)) => serve::serve_forever(&repo_root(), port),
+        (Some("play"), Ok((host, port))) => play(host, port, flag("--no-build")),
+        (Some("serve"), Ok((host, port))) => serve::serve_forever(&repo_root(), host, port),
         (Some("test"), _) => test::run(flag("--update-references")),
         (Some("lab"), _) => lab(flag("--quick")),
         (Some("peers"), _) => peers(option_value(&args, "--sizes").unwrap_or("32,64,128")),
@@ -90,7 +88,7 @@ fn peers(sizes: &str) -> Result<(), String> {
     setup::ensure_npm(&root)?;
     wasm::build(&root)?;
     command::run(command::cargo().args(["build", "--release", "-p", "wobble", "--bin", "wobble"]))?;
-    let server = serve::start(&root, 0)?;
+    let server = serve::start(&root, IpAddr::V4(Ipv4Addr::LOCALHOST), 0)?;
     let mut node = std::process::Command::new("node");
     node.current_dir(&root).args([
         "web/bench/run.mjs",
@@ -106,6 +104,23 @@ fn peers(sizes: &str) -> Result<(), String> {
     command::run(&mut node)
 }
 
+/// `--host` (default 127.0.0.1) and `--port` (default 8000).
+fn listen_address(args: &[String]) -> Result<(IpAddr, u16), String> {
+    let host = match option_value(args, "--host").map(str::parse::<IpAddr>) {
+        None => IpAddr::V4(Ipv4Addr::LOCALHOST),
+        Some(Ok(h)) => h,
+        Some(Err(_)) => {
+            return Err("--host must be an IP address, e.g. 127.0.0.1 or 0.0.0.0".into())
+        }
+    };
+    let port = match option_value(args, "--port").map(str::parse::<u16>) {
+        None => 8000,
+        Some(Ok(p)) => p,
+        Some(Err(_)) => return Err("--port must be a number in 0..=65535".into()),
+    };
+    Ok((host, port))
+}
+
 fn option_value<'a>(args: &'a [String], name: &str) -> Option<&'a str> {
     let at = args.iter().position(|a| a == name)?;
     args.get(at + 1).map(String::as_str)
@@ -117,13 +132,13 @@ pub fn repo_root() -> PathBuf {
     manifest.parent().map(PathBuf::from).unwrap_or(manifest)
 }
 
-fn play(port: u16, no_build: bool) -> Result<(), String> {
+fn play(host: IpAddr, port: u16, no_build: bool) -> Result<(), String> {
     let root = repo_root();
     if !no_build {
         setup::ensure_wasm_tools(&root)?;
         wasm::build(&root)?;
     }
-    serve::serve_forever(&root, port)
+    serve::serve_forever(&root, host, port)
 }
 
 fn lab(quick: bool) -> Result<(), String> {

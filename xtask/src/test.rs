@@ -112,7 +112,7 @@ fn runtime_dir() -> Result<String, String> {
 
 fn browser_tests(counts: &mut Counts) -> Result<(), String> {
     let root = crate::repo_root();
-    let server = serve::start(&root, 0)?;
+    let server = serve::start(&root, std::net::Ipv4Addr::LOCALHOST.into(), 0)?;
     let mut cmd = Command::new("node");
     cmd.current_dir(root.join("web"))
         .args(["--test", "--test-reporter=tap", "tests/"])

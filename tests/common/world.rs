@@ -1,6 +1,4 @@
-//! Helpers shared by the `world_*` behaviour tests (not a test target itself).
-
-#![allow(dead_code, reason = "each test file uses a different subset")]
+//! Helpers shared by the `world_*` behaviour tests.
 
 use glam::Vec3;
 use wobble::physics::world::closest_on_triangle;
