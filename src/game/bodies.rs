@@ -168,3 +168,55 @@ pub fn add_bodies(world: &mut World, scene: &SceneDesc) -> Result<Vec<Deformable
     }
     Ok(list)
 }
+
+#[cfg(test)]
+mod count_tests {
+    use super::*;
+    use crate::physics::world::WorldConfig;
+    use crate::scene::limits::{cloth_counts, jelly_counts};
+
+    fn built(world: &World, d: &Deformable) -> (usize, usize) {
+        let mesh = world.mesh(d.handle).expect("added");
+        (mesh.particles.len(), mesh.springs.len())
+    }
+
+    /// The scene limits count bodies before they are built: the counts must be what is built.
+    #[test]
+    fn scene_limit_counts_are_what_the_game_builds() {
+        let mut world = World::new(WorldConfig::default()).expect("world");
+        for shape in [JellyShape::Cube, JellyShape::Ball] {
+            for (size, centre) in [(0.5, [0.0, 1.0, 0.0]), (0.37, [12.3, 4.56, -7.89])] {
+                let desc = JellyDesc {
+                    shape,
+                    centre,
+                    size,
+                    color: [1.0; 3],
+                    normals: NormalMode::Face,
+                    crease_degrees: 60.0,
+                    stiffness: 1500.0,
+                    velocity: [0.0; 3],
+                };
+                let jelly = add_jelly(&mut world, &desc).expect("jelly");
+                let c = jelly_counts(shape);
+                assert_eq!(built(&world, &jelly), (c.particles, c.springs), "{shape:?}");
+            }
+        }
+        for resolution in [[2, 2], [3, 7], [29, 29], [128, 5]] {
+            let desc = ClothSheetDesc {
+                resolution,
+                ..serde_json::from_str::<ClothSheetDesc>(
+                    r#"{"origin":[0,3,0],"u_axis":[1,0,0],"v_axis":[0,0,1],"spacing":0.05,
+                        "resolution":[2,2],"color":[1,1,1],"tethers":true,"pinned":[[0,0]]}"#,
+                )
+                .expect("cloth json")
+            };
+            let sheet = cloth(&mut world, &desc).expect("cloth");
+            let c = cloth_counts(resolution[0], resolution[1]);
+            assert_eq!(
+                built(&world, &sheet),
+                (c.particles, c.springs),
+                "{resolution:?}"
+            );
+        }
+    }
+}

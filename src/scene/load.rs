@@ -1,7 +1,7 @@
 //! Parsing and validating scene files.
 
 use super::builtin::{builtin_scene_text, BUILTIN_SCENES};
-use super::{SceneDesc, SceneError};
+use super::{limits, SceneDesc, SceneError};
 
 /// Loads a scene by built-in name, or from a `.json` file path.
 pub fn load_scene(name_or_path: &str) -> Result<SceneDesc, SceneError> {
@@ -9,11 +9,15 @@ pub fn load_scene(name_or_path: &str) -> Result<SceneDesc, SceneError> {
         return parse_scene(name_or_path, text);
     }
     if name_or_path.ends_with(".json") {
-        let text = std::fs::read_to_string(name_or_path).map_err(|e| SceneError::Io {
+        let io = |e: std::io::Error| SceneError::Io {
             source_name: name_or_path.to_owned(),
             message: e.to_string(),
-        })?;
-        return parse_scene(name_or_path, &text);
+        };
+        // Refused by its size before it is read.
+        let bytes = std::fs::metadata(name_or_path).map_err(io)?.len();
+        check_size(name_or_path, usize::try_from(bytes).unwrap_or(usize::MAX))?;
+        let bytes = std::fs::read(name_or_path).map_err(io)?;
+        return parse_scene_bytes(name_or_path, &bytes);
     }
     Err(SceneError::Unknown {
         name: name_or_path.to_owned(),
@@ -24,20 +28,73 @@ pub fn load_scene(name_or_path: &str) -> Result<SceneDesc, SceneError> {
     })
 }
 
+fn check_size(source_name: &str, bytes: usize) -> Result<(), SceneError> {
+    match bytes <= limits::MAX_SCENE_BYTES {
+        true => Ok(()),
+        false => Err(SceneError::Invalid {
+            source_name: source_name.to_owned(),
+            field: "(the file)".into(),
+            problem: format!(
+                "is {bytes} bytes; scene files are limited to {} bytes",
+                limits::MAX_SCENE_BYTES
+            ),
+        }),
+    }
+}
+
 /// Parses and validates scene JSON; `source_name` appears in every error.
 pub fn parse_scene(source_name: &str, text: &str) -> Result<SceneDesc, SceneError> {
-    let scene: SceneDesc = serde_json::from_str(text).map_err(|e| SceneError::Parse {
+    parse_scene_bytes(source_name, text.as_bytes())
+}
+
+/// [`parse_scene`] on raw bytes (invalid UTF-8 is an error with its line and column).
+pub fn parse_scene_bytes(source_name: &str, bytes: &[u8]) -> Result<SceneDesc, SceneError> {
+    check_size(source_name, bytes.len())?;
+    let parse_error = |e: serde_json::Error, field: Option<String>| SceneError::Parse {
         source_name: source_name.to_owned(),
         line: e.line(),
         column: e.column(),
-        message: e.to_string(),
+        message: match field {
+            Some(f) => format!("`{f}`: {}", readable(&e)),
+            None => readable(&e),
+        },
+    };
+    let mut json = serde_json::Deserializer::from_slice(bytes);
+    let scene: SceneDesc = serde_path_to_error::deserialize(&mut json).map_err(|e| {
+        let field = e.path().to_string();
+        let field = (field != ".").then_some(field);
+        parse_error(e.into_inner(), field)
     })?;
+    json.end().map_err(|e| parse_error(e, None))?;
     Validator {
         source_name,
         scene: &scene,
     }
     .run()?;
     Ok(scene)
+}
+
+/// serde's message without Rust's type names: "expected f32" reads "expected a number".
+fn readable(e: &serde_json::Error) -> String {
+    let text = e.to_string();
+    // serde_json appends " at line L column C"; the error prints those itself.
+    let text = match text.rfind(" at line ") {
+        Some(at) if e.line() > 0 => &text[..at],
+        _ => &text,
+    };
+    let mut text = text
+        .replace("expected f32", "expected a number")
+        .replace("expected f64", "expected a number");
+    for whole in ["u8", "u16", "u32", "u64", "usize"] {
+        text = text.replace(
+            &format!("expected {whole}"),
+            "expected a whole number (0 or more)",
+        );
+    }
+    match text.find("expected struct ") {
+        Some(at) => format!("{}expected an object", &text[..at]),
+        None => text,
+    }
 }
 
 impl Validator<'_> {
@@ -78,7 +135,7 @@ impl Validator<'_> {
             }
             return Ok(());
         };
-        self.finite("player.spawn", &p.spawn)?;
+        self.position("player.spawn", &p.spawn)?;
         self.finite("player.yaw_degrees", &[p.yaw_degrees])?;
         self.within("player.radius", p.radius, 0.05..=5.0)?;
         if !(p.height.is_finite() && p.height > 2.0 * p.radius && p.height <= 20.0) {
@@ -121,6 +178,81 @@ impl Validator<'_> {
         }
     }
 
+    /// A point: finite and within [`limits::MAX_COORDINATE`] of the origin on every axis.
+    fn position(&self, field: &str, values: &[f32]) -> Result<(), SceneError> {
+        self.finite(field, values)?;
+        match values.iter().all(|v| v.abs() <= limits::MAX_COORDINATE) {
+            true => Ok(()),
+            false => Err(self.fail(
+                field.to_owned(),
+                &format!(
+                    "must lie within {} m of the origin on every axis",
+                    limits::MAX_COORDINATE
+                ),
+            )),
+        }
+    }
+
+    /// A size: greater than zero and at most [`limits::MAX_LENGTH`].
+    fn length(&self, field: &str, value: f32) -> Result<(), SceneError> {
+        self.positive(field, value)?;
+        match value <= limits::MAX_LENGTH {
+            true => Ok(()),
+            false => Err(self.fail(
+                field.to_owned(),
+                &format!("must be at most {} m", limits::MAX_LENGTH),
+            )),
+        }
+    }
+
+    /// An initial velocity: finite, at most [`limits::MAX_SPEED`].
+    fn velocity(&self, field: &str, v: &[f32; 3]) -> Result<(), SceneError> {
+        self.finite(field, v)?;
+        match v.iter().map(|c| c * c).sum::<f32>() <= limits::MAX_SPEED * limits::MAX_SPEED {
+            true => Ok(()),
+            false => Err(self.fail(
+                field.to_owned(),
+                &format!("must be at most {} m/s", limits::MAX_SPEED),
+            )),
+        }
+    }
+
+    /// A list no longer than `max`.
+    fn at_most(&self, field: &str, len: usize, max: usize, what: &str) -> Result<(), SceneError> {
+        match len <= max {
+            true => Ok(()),
+            false => Err(self.fail(
+                field.to_owned(),
+                &format!("has {len} {what}; a scene may have at most {max}"),
+            )),
+        }
+    }
+
+    /// Bodies, particles and springs in all, before anything is built.
+    fn totals(&self) -> Result<(), SceneError> {
+        let s = self.scene;
+        let bodies = limits::scene_bodies(s);
+        self.at_most(
+            "(the scene)",
+            bodies,
+            limits::MAX_BODIES,
+            "bodies (boxes, spheres, jellies, cloths and dropper.max_cubes)",
+        )?;
+        let counts = limits::scene_counts(s);
+        self.at_most(
+            "(the scene)",
+            counts.particles,
+            limits::MAX_PARTICLES,
+            "particles (jellies, cloths and dropper.max_cubes cubes)",
+        )?;
+        self.at_most(
+            "(the scene)",
+            counts.springs,
+            limits::MAX_SPRINGS,
+            "springs",
+        )
+    }
+
     fn positive(&self, field: &str, value: f32) -> Result<(), SceneError> {
         self.finite(field, &[value])?;
         match value > 0.0 {
@@ -148,8 +280,8 @@ impl Validator<'_> {
     fn run(&self) -> Result<(), SceneError> {
         let s = self.scene;
         let cam = &s.camera;
-        self.finite("camera.eye", &cam.eye)?;
-        self.finite("camera.target", &cam.target)?;
+        self.position("camera.eye", &cam.eye)?;
+        self.position("camera.target", &cam.target)?;
         let to_target: Vec<f32> = (0..3).map(|i| cam.target[i] - cam.eye[i]).collect();
         if to_target.iter().map(|c| c * c).sum::<f32>() < 1e-8 {
             return Err(self.fail("camera.target".into(), "must differ from camera.eye"));
@@ -162,11 +294,17 @@ impl Validator<'_> {
         self.nonzero_direction("sun.direction", &s.sun.direction)?;
         self.colour("sun.color", &s.sun.color)?;
         self.finite("sun.intensity", &[s.sun.intensity])?;
+        self.at_most(
+            "point_lights",
+            s.point_lights.len(),
+            limits::MAX_POINT_LIGHTS,
+            "lights",
+        )?;
         for (i, l) in s.point_lights.iter().enumerate() {
-            self.finite(&format!("point_lights[{i}].position"), &l.position)?;
+            self.position(&format!("point_lights[{i}].position"), &l.position)?;
             self.colour(&format!("point_lights[{i}].color"), &l.color)?;
             self.finite(&format!("point_lights[{i}].intensity"), &[l.intensity])?;
-            self.positive(&format!("point_lights[{i}].range"), l.range)?;
+            self.length(&format!("point_lights[{i}].range"), l.range)?;
         }
         self.colour("ambient.sky", &s.ambient.sky)?;
         self.colour("ambient.ground", &s.ambient.ground)?;
@@ -177,63 +315,75 @@ impl Validator<'_> {
             self.finite("sky.fog_density", &[sky.fog_density])?;
             self.within("sky.fog_density", sky.fog_density, 0.0..=1.0)?;
         }
-        self.positive("ground.half_size", s.ground.half_size)?;
+        self.length("ground.half_size", s.ground.half_size)?;
         self.colour("ground.color", &s.ground.color)?;
         self.finite("ground.tile", &[s.ground.tile])?;
         if let Some(t) = &s.ground.terrain {
             if !(2..=257).contains(&t.resolution) {
                 return Err(self.fail("ground.terrain.resolution".into(), "must be within 2..=257"));
             }
+            self.at_most(
+                "ground.terrain.hills",
+                t.hills.len(),
+                limits::MAX_HILLS,
+                "hills",
+            )?;
             for (i, h) in t.hills.iter().enumerate() {
-                self.finite(&format!("ground.terrain.hills[{i}].centre"), &h.centre)?;
-                self.positive(&format!("ground.terrain.hills[{i}].radius"), h.radius)?;
-                self.finite(&format!("ground.terrain.hills[{i}].height"), &[h.height])?;
+                self.position(&format!("ground.terrain.hills[{i}].centre"), &h.centre)?;
+                self.length(&format!("ground.terrain.hills[{i}].radius"), h.radius)?;
+                self.position(&format!("ground.terrain.hills[{i}].height"), &[h.height])?;
             }
         }
         self.finite("world.gravity", &s.world.gravity)?;
+        if s.world.gravity.iter().any(|g| g.abs() > 1000.0) {
+            return Err(self.fail(
+                "world.gravity".into(),
+                "must be within ±1000 m/s² on every axis",
+            ));
+        }
         self.positive("world.fixed_dt", s.world.fixed_dt)?;
         if s.world.fixed_dt > 0.1 {
             return Err(self.fail("world.fixed_dt".into(), "must be at most 0.1 s"));
         }
         for (i, b) in s.boxes.iter().enumerate() {
-            self.finite(&format!("boxes[{i}].centre"), &b.centre)?;
+            self.position(&format!("boxes[{i}].centre"), &b.centre)?;
             for (axis, h) in b.half_extents.iter().enumerate() {
-                self.positive(&format!("boxes[{i}].half_extents[{axis}]"), *h)?;
+                self.length(&format!("boxes[{i}].half_extents[{axis}]"), *h)?;
             }
             self.finite(&format!("boxes[{i}].yaw_degrees"), &[b.yaw_degrees])?;
             self.finite(&format!("boxes[{i}].pitch_degrees"), &[b.pitch_degrees])?;
             self.colour(&format!("boxes[{i}].color"), &b.color)?;
         }
         for (i, sp) in s.spheres.iter().enumerate() {
-            self.finite(&format!("spheres[{i}].centre"), &sp.centre)?;
-            self.positive(&format!("spheres[{i}].radius"), sp.radius)?;
+            self.position(&format!("spheres[{i}].centre"), &sp.centre)?;
+            self.length(&format!("spheres[{i}].radius"), sp.radius)?;
             self.colour(&format!("spheres[{i}].color"), &sp.color)?;
             if let Some(v) = &sp.velocity {
-                self.finite(&format!("spheres[{i}].velocity"), v)?;
+                self.velocity(&format!("spheres[{i}].velocity"), v)?;
             }
             if !(0.0..=1.0).contains(&sp.restitution) {
                 return Err(self.fail(format!("spheres[{i}].restitution"), "must be within 0..=1"));
             }
-            self.positive(&format!("spheres[{i}].mass"), sp.mass)?;
+            self.within(&format!("spheres[{i}].mass"), sp.mass, 1e-3..=1e6)?;
         }
         for (i, j) in s.jellies.iter().enumerate() {
-            self.finite(&format!("jellies[{i}].centre"), &j.centre)?;
-            self.positive(&format!("jellies[{i}].size"), j.size)?;
+            self.position(&format!("jellies[{i}].centre"), &j.centre)?;
+            self.length(&format!("jellies[{i}].size"), j.size)?;
             self.colour(&format!("jellies[{i}].color"), &j.color)?;
-            self.positive(&format!("jellies[{i}].stiffness"), j.stiffness)?;
+            self.within(&format!("jellies[{i}].stiffness"), j.stiffness, 0.1..=1e6)?;
             if !(0.0..=180.0).contains(&j.crease_degrees) {
                 return Err(self.fail(
                     format!("jellies[{i}].crease_degrees"),
                     "must be within 0..=180",
                 ));
             }
-            self.finite(&format!("jellies[{i}].velocity"), &j.velocity)?;
+            self.velocity(&format!("jellies[{i}].velocity"), &j.velocity)?;
         }
         for (i, c) in s.cloths.iter().enumerate() {
-            self.finite(&format!("cloths[{i}].origin"), &c.origin)?;
+            self.position(&format!("cloths[{i}].origin"), &c.origin)?;
             self.nonzero_direction(&format!("cloths[{i}].u_axis"), &c.u_axis)?;
             self.nonzero_direction(&format!("cloths[{i}].v_axis"), &c.v_axis)?;
-            self.positive(&format!("cloths[{i}].spacing"), c.spacing)?;
+            self.length(&format!("cloths[{i}].spacing"), c.spacing)?;
             if c.resolution.iter().any(|r| !(2..=128).contains(r)) {
                 return Err(self.fail(
                     format!("cloths[{i}].resolution"),
@@ -250,11 +400,21 @@ impl Validator<'_> {
                     "must lie inside the resolution",
                 ));
             }
+            let span = c.spacing * (c.resolution[0].max(c.resolution[1]) - 1) as f32;
+            if span > limits::MAX_LENGTH {
+                return Err(self.fail(
+                    format!("cloths[{i}].spacing"),
+                    &format!(
+                        "makes the sheet {span} m wide; at most {} m",
+                        limits::MAX_LENGTH
+                    ),
+                ));
+            }
             self.within(&format!("cloths[{i}].stiffness"), c.stiffness, 0.1..=1e6)?;
             self.colour(&format!("cloths[{i}].color"), &c.color)?;
         }
         if let Some(d) = &s.dropper {
-            self.finite("dropper.centre", &d.centre)?;
+            self.position("dropper.centre", &d.centre)?;
             self.finite("dropper.half_width", &[d.half_width])?;
             if !(0.5..=100.0).contains(&d.half_width) {
                 return Err(self.fail("dropper.half_width".into(), "must be within 0.5..=100"));
@@ -277,7 +437,7 @@ impl Validator<'_> {
                 return Err(self.fail("dropper.initial".into(), "must be at most max_cubes"));
             }
         }
-        Ok(())
+        self.totals()
     }
 }
 
@@ -362,6 +522,104 @@ mod tests {
         json["camera"]["zoom"] = serde_json::json!(2.0);
         let err = parse_scene("typo.json", &json.to_string()).unwrap_err();
         assert!(err.to_string().contains("unknown field `zoom`"), "{err}");
+    }
+
+    fn edited(scene: &str, edit: impl FnOnce(&mut serde_json::Value)) -> String {
+        let base = builtin_scene_text(scene).expect("built-in");
+        let mut json: serde_json::Value = serde_json::from_str(base).expect("valid json");
+        edit(&mut json);
+        parse_scene("edited.json", &json.to_string())
+            .expect_err("must be refused")
+            .to_string()
+    }
+
+    #[test]
+    fn type_errors_name_the_field_in_plain_words() {
+        let err = edited("basic", |j| j["spheres"][0]["radius"] = "big".into());
+        assert!(err.starts_with("edited.json:1:"), "{err}");
+        assert!(
+            err.contains("`spheres[0].radius`: invalid type: string \"big\", expected a number"),
+            "{err}"
+        );
+        assert!(!err.contains("f32") && !err.contains(" at line "), "{err}");
+        let err = edited("level", |j| {
+            j["cloths"][0]["resolution"] = serde_json::json!([-1, 3])
+        });
+        assert!(
+            err.contains("`cloths[0].resolution[0]`") && err.contains("whole number"),
+            "{err}"
+        );
+        let err = edited("basic", |j| j["camera"] = serde_json::json!(3));
+        assert!(
+            err.contains("`camera`: invalid type: integer `3`, expected an object"),
+            "{err}"
+        );
+        let err = parse_scene("tail.json", "{} trailing")
+            .unwrap_err()
+            .to_string();
+        assert!(err.starts_with("tail.json:1:"), "{err}");
+    }
+
+    #[test]
+    fn huge_and_far_values_are_refused_with_file_and_field() {
+        let err = edited("jelly", |j| j["jellies"][0]["size"] = 1e30.into());
+        assert_eq!(err, "edited.json: `jellies[0].size` must be at most 1000 m");
+        let err = edited("basic", |j| {
+            j["spheres"][0]["centre"] = serde_json::json!([0, 1e5, 0])
+        });
+        assert!(
+            err.starts_with("edited.json: `spheres[0].centre` must lie within"),
+            "{err}"
+        );
+        // 1e39 overflows f32 to infinity.
+        let err = edited("basic", |j| j["boxes"][0]["half_extents"][1] = 1e39.into());
+        assert!(
+            err.contains("`boxes[0].half_extents[1]` must be finite"),
+            "{err}"
+        );
+        let err = edited("jelly", |j| {
+            j["jellies"][0]["velocity"] = serde_json::json!([0, 0, 5000])
+        });
+        assert!(
+            err.contains("`jellies[0].velocity` must be at most 1000 m/s"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn scenes_past_the_limits_are_refused_before_building() {
+        // 600 sheets of 128 x 128: ten million particles.
+        let err = edited("level", |j| {
+            let mut sheet = j["cloths"][0].clone();
+            sheet["resolution"] = serde_json::json!([128, 128]);
+            sheet["spacing"] = 0.01.into();
+            sheet["pinned"] = serde_json::json!([]);
+            j["cloths"] = serde_json::Value::Array(vec![sheet; 600]);
+        });
+        assert!(
+            err.contains("has 9830897 particles") && err.contains("at most 250000"),
+            "{err}"
+        );
+        let err = edited("basic", |j| {
+            let sphere = j["spheres"][0].clone();
+            j["spheres"] = serde_json::Value::Array(vec![sphere; 5000]);
+        });
+        assert!(err.contains("has 500") && err.contains("bodies"), "{err}");
+        let err = edited("basic", |j| {
+            let light = serde_json::json!({"position": [0, 3, 0], "color": [1, 1, 1], "intensity": 1, "range": 5});
+            j["point_lights"] = serde_json::Value::Array(vec![light; 65]);
+        });
+        assert!(err.contains("`point_lights` has 65 lights"), "{err}");
+        let mut big = builtin_scene_text("basic")
+            .expect("basic")
+            .as_bytes()
+            .to_vec();
+        big.resize(limits::MAX_SCENE_BYTES + 1, b' ');
+        let err = parse_scene_bytes("big.json", &big).unwrap_err().to_string();
+        assert!(
+            err.starts_with("big.json: `(the file)` is 1048577 bytes"),
+            "{err}"
+        );
     }
 
     #[test]

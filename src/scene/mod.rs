@@ -3,6 +3,7 @@
 mod builtin;
 mod desc;
 mod error;
+pub mod limits;
 mod load;
 mod play;
 pub mod shapes;
@@ -15,6 +16,6 @@ pub use desc::{
     WorldDesc,
 };
 pub use error::SceneError;
-pub use load::{load_scene, parse_scene};
+pub use load::{load_scene, parse_scene, parse_scene_bytes};
 pub use play::{CameraMode, PlayerDesc, SpringDesc};
 pub use terrain::{hill_height, terrain_grid, TerrainGrid};

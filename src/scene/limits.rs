@@ -1,0 +1,107 @@
+//! Caps on what a scene may ask for, checked while validating, before anything is built: a
+//! scene that wants ten million particles is refused, not allocated.
+
+use super::{JellyShape, SceneDesc};
+
+/// Largest scene file, bytes (the built-in scenes are under 8 KiB).
+pub const MAX_SCENE_BYTES: usize = 1 << 20;
+/// Particles in all: jellies, cloths and every cube the dropper may add.
+pub const MAX_PARTICLES: usize = 250_000;
+/// Springs in all, counted the same way.
+pub const MAX_SPRINGS: usize = 2_000_000;
+/// Bodies in all: boxes, spheres, jellies, cloths and the dropper's `max_cubes`.
+pub const MAX_BODIES: usize = 4_096;
+/// Point lights (shadow maps draw the first [`crate::render::MAX_LIGHTS`] of them).
+pub const MAX_POINT_LIGHTS: usize = 64;
+/// Hills on the terrain.
+pub const MAX_HILLS: usize = 256;
+/// Every position stays within this many metres of the origin on each axis (f32 keeps
+/// millimetres there; the broad phase's cells stay finite).
+pub const MAX_COORDINATE: f32 = 10_000.0;
+/// Every length (sizes, radii, half extents, the ground's half size), metres.
+pub const MAX_LENGTH: f32 = 1_000.0;
+/// Every initial speed, m/s.
+pub const MAX_SPEED: f32 = 1_000.0;
+
+/// Particles and springs a body or a scene builds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct BodyCounts {
+    /// Particles.
+    pub particles: usize,
+    /// Springs.
+    pub springs: usize,
+}
+
+impl std::ops::Add for BodyCounts {
+    type Output = Self;
+    fn add(self, other: Self) -> Self {
+        Self {
+            particles: self.particles + other.particles,
+            springs: self.springs + other.springs,
+        }
+    }
+}
+
+/// What one jelly of `shape` builds in the game (welded surface plus a centre particle).
+pub const fn jelly_counts(shape: JellyShape) -> BodyCounts {
+    match shape {
+        JellyShape::Cube => BodyCounts {
+            particles: 57,
+            springs: JELLY_CUBE_SPRINGS,
+        },
+        JellyShape::Ball => BodyCounts {
+            particles: 163,
+            springs: JELLY_BALL_SPRINGS,
+        },
+    }
+}
+
+// Surface edges, the diagonals across them and one volume spring per surface particle:
+// 162 + 126 + 56 for the cube (3 x 3 faces), 480 + 480 + 162 for the ball (icosphere level 2).
+// A test builds both and compares.
+const JELLY_CUBE_SPRINGS: usize = 344;
+const JELLY_BALL_SPRINGS: usize = 1122;
+
+/// What a `width` x `height` cloth builds: stretch, shear and bend springs on the grid.
+pub const fn cloth_counts(width: u32, height: u32) -> BodyCounts {
+    let (w, h) = (width as usize, height as usize);
+    let stretch = (w - 1) * h + w * (h - 1);
+    let shear = 2 * (w - 1) * (h - 1);
+    let bend = w.saturating_sub(2) * h + w * h.saturating_sub(2);
+    BodyCounts {
+        particles: w * h,
+        springs: stretch + shear + bend,
+    }
+}
+
+/// Everything a scene builds at most (the dropper counted full). Cloth resolutions must already
+/// be checked (at least 2 on each axis).
+pub fn scene_counts(scene: &SceneDesc) -> BodyCounts {
+    let jellies = scene
+        .jellies
+        .iter()
+        .map(|j| jelly_counts(j.shape))
+        .fold(BodyCounts::default(), |a, b| a + b);
+    let cloths = scene
+        .cloths
+        .iter()
+        .map(|c| cloth_counts(c.resolution[0], c.resolution[1]))
+        .fold(BodyCounts::default(), |a, b| a + b);
+    let cube = jelly_counts(JellyShape::Cube);
+    let dropped = scene.dropper.as_ref().map_or(0, |d| d.max_cubes as usize);
+    jellies
+        + cloths
+        + BodyCounts {
+            particles: cube.particles * dropped,
+            springs: cube.springs * dropped,
+        }
+}
+
+/// Bodies a scene adds at most.
+pub fn scene_bodies(scene: &SceneDesc) -> usize {
+    scene.boxes.len()
+        + scene.spheres.len()
+        + scene.jellies.len()
+        + scene.cloths.len()
+        + scene.dropper.as_ref().map_or(0, |d| d.max_cubes as usize)
+}
