@@ -5,6 +5,7 @@
 //! The same scene and step count always give the same state, in the page and natively.
 
 mod settings;
+pub mod soak;
 
 use crate::extract::{extract_frame, extract_overlays, ExtractedFrame, Overlays};
 use crate::game::{BodyError, Game, InputState, Tuning};

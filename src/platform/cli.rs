@@ -28,23 +28,27 @@ const USAGE: &str = "usage:
       (defaults 200 cubes, 3 s, 0.25 s; 200 cubes cost about 0.1 s of CPU per simulated step)
   wobble replay --input FILE.json [--scene NAME|FILE.json] [--steps N] [--trace OUT.csv]
       play recorded input in the game; prints the state hash (the page's wobble.replay(url)
-      prints the same), the camera's minimum clearance and the physics ms per step";
+      prints the same), the camera's minimum clearance and the physics ms per step
+  wobble soak [--scene all|NAME,NAME] [--seconds S]
+      every built-in scene (or those named) for S simulated seconds (default 3600) without
+      input, on all cores: energy against its bound, the lowest point, lost bodies, live bytes";
 
 /// Runs the command line; returns the exit code.
 pub fn main() -> i32 {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
-        Some("screenshot") => screenshot(&Flags::parse(&args[1..])),
-        Some("compare") => compare(&Flags::parse(&args[1..])),
-        Some("lab") => lab(&Flags::parse(&args[1..])),
-        Some("hash") => hash(&Flags::parse(&args[1..])),
-        Some("render-bench") => render_bench_cmd(&Flags::parse(&args[1..])),
+        Some("screenshot") => screenshot(&Flags::parse("screenshot", &args[1..])),
+        Some("compare") => compare(&Flags::parse("compare", &args[1..])),
+        Some("lab") => lab(&Flags::parse("lab", &args[1..])),
+        Some("hash") => hash(&Flags::parse("hash", &args[1..])),
+        Some("render-bench") => render_bench_cmd(&Flags::parse("render-bench", &args[1..])),
         Some("peers") => peers(
             args.get(1).map(String::as_str),
-            &Flags::parse(&args[2.min(args.len())..]),
+            &Flags::parse("peers", &args[2.min(args.len())..]),
         ),
-        Some("pile") => pile(&Flags::parse(&args[1..])),
-        Some("replay") => replay(&Flags::parse(&args[1..])),
+        Some("pile") => pile(&Flags::parse("pile", &args[1..])),
+        Some("replay") => replay(&Flags::parse("replay", &args[1..])),
+        Some("soak") => soak(&Flags::parse("soak", &args[1..])),
         Some("help" | "--help" | "-h") => {
             println!("{USAGE}");
             Ok(())
@@ -61,27 +65,98 @@ pub fn main() -> i32 {
     }
 }
 
-/// `--name value` pairs and bare `--switch`es.
+/// Each command's flags that take a value, then its bare switches; anything else is an error.
+const COMMAND_FLAGS: &[(&str, &[&str], &[&str])] = &[
+    (
+        "screenshot",
+        &[
+            "scene", "frames", "size", "out", "shadows", "overlays", "msaa",
+        ],
+        &[],
+    ),
+    (
+        "compare",
+        &["reference", "actual", "diff", "max-mean", "max-p99"],
+        &[],
+    ),
+    ("lab", &["out"], &["quick"]),
+    ("hash", &["steps", "scene"], &[]),
+    (
+        "render-bench",
+        &["scenes", "frames", "size", "steps", "msaa", "out"],
+        &[],
+    ),
+    (
+        "peers",
+        &[
+            "n",
+            "k",
+            "substeps",
+            "iterations",
+            "tethers",
+            "runs",
+            "frames",
+        ],
+        &[],
+    ),
+    ("pile", &["cubes", "seconds", "every"], &[]),
+    ("replay", &["input", "scene", "steps", "trace"], &[]),
+    ("soak", &["scene", "seconds"], &[]),
+];
+
+/// `--name value` pairs and bare `--switch`es, checked against the command's own flags: an
+/// unknown flag, a repeated one, a value flag without its value or a switch given one is an
+/// error that names it.
 struct Flags<'a> {
     pairs: Vec<(&'a str, Option<&'a str>)>,
 }
 
 impl<'a> Flags<'a> {
-    fn parse(args: &'a [String]) -> Result<Self, String> {
-        let mut pairs = Vec::new();
+    fn parse(command: &str, args: &'a [String]) -> Result<Self, String> {
+        let (valued, switches) = COMMAND_FLAGS
+            .iter()
+            .find(|(c, _, _)| *c == command)
+            .map(|(_, v, s)| (*v, *s))
+            .ok_or_else(|| format!("unknown command `{command}`"))?;
+        let mut pairs: Vec<(&'a str, Option<&'a str>)> = Vec::new();
         let mut i = 0;
         while i < args.len() {
             let Some(name) = args[i].strip_prefix("--") else {
-                return Err(format!("unexpected argument `{}`", args[i]));
+                return Err(format!("{command}: unexpected argument `{}`", args[i]));
             };
-            let value = args
-                .get(i + 1)
-                .filter(|v| !v.starts_with("--"))
-                .map(String::as_str);
-            i += if value.is_some() { 2 } else { 1 };
-            pairs.push((name, value));
+            let next = args.get(i + 1).map(String::as_str);
+            // A value may be negative (`--x -1`) but is never another flag.
+            let value = next.filter(|v| !v.starts_with("--"));
+            if pairs.iter().any(|(n, _)| *n == name) {
+                return Err(format!("{command}: --{name} is given twice"));
+            }
+            if valued.contains(&name) {
+                let value = value.ok_or_else(|| format!("{command}: --{name} needs a value"))?;
+                pairs.push((name, Some(value)));
+                i += 2;
+            } else if switches.contains(&name) {
+                if let Some(v) = value {
+                    return Err(format!("{command}: --{name} takes no value (got `{v}`)"));
+                }
+                pairs.push((name, None));
+                i += 1;
+            } else {
+                let known: Vec<String> = valued
+                    .iter()
+                    .chain(switches)
+                    .map(|f| format!("--{f}"))
+                    .collect();
+                return Err(format!(
+                    "{command}: unknown flag --{name} (its flags: {})",
+                    known.join(" ")
+                ));
+            }
         }
         Ok(Self { pairs })
+    }
+
+    fn switch(&self, name: &str) -> bool {
+        self.pairs.iter().any(|(n, _)| *n == name)
     }
 
     fn get(&self, name: &str) -> Option<&'a str> {
@@ -190,7 +265,7 @@ fn shadow_mode(flags: &Flags<'_>) -> Result<ShadowMode, String> {
 fn lab(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
     let flags = flags.as_ref().map_err(Clone::clone)?;
     let options = crate::lab::LabOptions {
-        quick: flags.pairs.iter().any(|(name, _)| *name == "quick"),
+        quick: flags.switch("quick"),
         out_dir: flags.require("out")?.into(),
     };
     let report = crate::lab::run(&options).map_err(|e| e.to_string())?;
@@ -285,6 +360,19 @@ fn read_png(path: &str) -> Result<image::RgbaImage, String> {
         .map_err(|e| format!("{path}: {e}"))
 }
 
+fn soak(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
+    let flags = flags.as_ref().map_err(Clone::clone)?;
+    let seconds: f64 = flags.number("seconds")?.unwrap_or(3600.0);
+    let scenes: Vec<String> = match flags.get("scene") {
+        None | Some("all") => crate::scene::BUILTIN_SCENES
+            .iter()
+            .map(|(name, _)| (*name).to_owned())
+            .collect(),
+        Some(list) => list.split(',').map(str::to_owned).collect(),
+    };
+    super::soak_native::run(&scenes, seconds)
+}
+
 fn compare(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
     let flags = flags.as_ref().map_err(Clone::clone)?;
     let reference = read_png(flags.require("reference")?)?;
@@ -335,16 +423,63 @@ mod tests {
 
     #[test]
     fn flags_pair_names_with_values() {
-        let args: Vec<String> = ["--frames", "12", "--quick"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
-        let flags = Flags::parse(&args).expect("parses");
+        let args = strings(&["--out", "d", "--quick"]);
+        let flags = Flags::parse("lab", &args).expect("parses");
+        assert_eq!(flags.get("out"), Some("d"));
+        assert!(flags.switch("quick"));
+        let args = strings(&["--frames", "12"]);
+        let flags = Flags::parse("screenshot", &args).expect("parses");
         assert_eq!(flags.number::<u32>("frames"), Ok(Some(12)));
-        assert_eq!(flags.get("quick"), None);
         assert!(flags
-            .number::<u32>("missing")
+            .number::<u32>("size")
             .expect("absent is fine")
             .is_none());
+    }
+
+    fn strings(args: &[&str]) -> Vec<String> {
+        args.iter().map(|s| s.to_string()).collect()
+    }
+
+    #[test]
+    fn unknown_repeated_and_valueless_flags_are_errors() {
+        let cases = [
+            (
+                "screenshot",
+                &["--frame", "3"][..],
+                "unknown flag --frame (its flags: --scene",
+            ),
+            (
+                "screenshot",
+                &["--frames", "3", "--frames", "4"][..],
+                "--frames is given twice",
+            ),
+            ("screenshot", &["--frames"][..], "--frames needs a value"),
+            (
+                "screenshot",
+                &["--frames", "--size", "2x2"][..],
+                "--frames needs a value",
+            ),
+            (
+                "lab",
+                &["--quick", "yes"][..],
+                "--quick takes no value (got `yes`)",
+            ),
+            ("hash", &["12"][..], "unexpected argument `12`"),
+        ];
+        for (command, args, expected) in cases {
+            let args = strings(args);
+            let err = Flags::parse(command, &args).err().expect("refused");
+            assert!(err.starts_with(command) && err.contains(expected), "{err}");
+        }
+    }
+
+    #[test]
+    fn every_command_in_the_usage_has_its_flags_listed() {
+        for (command, valued, _) in COMMAND_FLAGS {
+            assert!(USAGE.contains(&format!("wobble {command}")), "{command}");
+            for flag in *valued {
+                assert!(USAGE.contains(&format!("--{flag}")), "{command} --{flag}");
+            }
+        }
     }
 }

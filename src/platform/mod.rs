@@ -9,11 +9,15 @@ pub mod cli;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod headless;
 #[cfg(not(target_arch = "wasm32"))]
+pub mod live_bytes;
+#[cfg(not(target_arch = "wasm32"))]
 mod peers_native;
 #[cfg(not(target_arch = "wasm32"))]
 mod pile_native;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod replay_native;
+#[cfg(not(target_arch = "wasm32"))]
+mod soak_native;
 #[cfg(target_arch = "wasm32")]
 mod web;
 #[cfg(target_arch = "wasm32")]

@@ -2,6 +2,7 @@
 //! every check CI runs. Both install what they need when it is missing.
 
 mod command;
+mod fuzz;
 mod serve;
 mod setup;
 mod test;
@@ -18,6 +19,11 @@ const USAGE: &str = "usage: cargo xtask <command>
                                  cargo test, the wasm build and the browser tests
   serve [--port N] [--host IP]   serve the page (index.html, web/, pkg/, assets/, examples/)
                                  without building
+  fuzz [--minutes N] [--target T]
+                                 libFuzzer on the fuzz/ targets (installs nightly and
+                                 cargo-fuzz when missing; default 10 minutes in all)
+  soak [--seconds S]             every built-in scene for S simulated seconds (default one
+                                 hour) headless, physics only, into docs/soak.md
   lab [--quick]                  run the physics accuracy lab into docs/lab
   bench [--springs-only]         the criterion benchmarks, then spring evaluations per second
                                  native and in node's wasm with and without SIMD (docs/springs.md)
@@ -35,6 +41,12 @@ fn main() -> ExitCode {
         (Some("lab"), _) => lab(flag("--quick")),
         (Some("peers"), _) => peers(option_value(&args, "--sizes").unwrap_or("32,64,128")),
         (Some("bench"), _) => bench(flag("--springs-only")),
+        (Some("soak"), _) => soak(option_value(&args, "--seconds").unwrap_or("3600")),
+        (Some("fuzz"), _) => match option_value(&args, "--minutes").map(str::parse::<f64>) {
+            None => fuzz::run(10.0, option_value(&args, "--target")),
+            Some(Ok(m)) => fuzz::run(m, option_value(&args, "--target")),
+            Some(Err(_)) => Err("--minutes must be a number".into()),
+        },
         (Some("help" | "--help" | "-h") | None, _) => {
             println!("{USAGE}");
             Ok(())
@@ -139,6 +151,31 @@ fn play(host: IpAddr, port: u16, no_build: bool) -> Result<(), String> {
         wasm::build(&root)?;
     }
     serve::serve_forever(&root, host, port)
+}
+
+/// `wobble soak` on every built-in scene; the table goes to docs/soak.md as well.
+fn soak(seconds: &str) -> Result<(), String> {
+    let root = repo_root();
+    command::run(command::cargo().args(["build", "--release", "-p", "wobble", "--bin", "wobble"]))?;
+    let mut cmd = std::process::Command::new(native_binary(&root));
+    cmd.args(["soak", "--scene", "all", "--seconds", seconds]);
+    let out = cmd
+        .output()
+        .map_err(|e| format!("cannot start `{}`: {e}", command::describe(&cmd)))?;
+    let table = String::from_utf8_lossy(&out.stdout);
+    print!("{table}");
+    eprint!("{}", String::from_utf8_lossy(&out.stderr));
+    let doc = format!(
+        "# Soak\n\nEvery built-in scene run headless for {seconds} simulated seconds without input \
+         (`cargo xtask soak --seconds {seconds}`; `cargo test --test soak` runs one minute each). \
+         Energy is the bodies' kinetic, spring and gravitational energy; its bound is the start \
+         plus 1 % of its size plus 1 J. Live bytes are what the scene's thread holds.\n\n{table}"
+    );
+    std::fs::write(root.join("docs/soak.md"), doc).map_err(|e| format!("docs/soak.md: {e}"))?;
+    match out.status.success() {
+        true => Ok(()),
+        false => Err(format!("the soak failed ({})", out.status)),
+    }
 }
 
 fn lab(quick: bool) -> Result<(), String> {

@@ -100,7 +100,7 @@ fn installed_version(root: &Path, program: &str) -> Option<String> {
     out.split_whitespace().nth(1).map(str::to_owned)
 }
 
-fn cargo_install(crate_name: &str, version: &str) -> Result<(), String> {
+pub(crate) fn cargo_install(crate_name: &str, version: &str) -> Result<(), String> {
     println!("xtask: installing {crate_name} {version} from crates.io");
     // No --locked: one of wasm-bindgen-cli's locked dependencies is not served here.
     let mut cmd = command::cargo();

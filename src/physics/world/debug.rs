@@ -3,7 +3,9 @@
 
 use glam::{Vec2, Vec3};
 
+use super::body::Shape;
 use super::contact::point_of;
+use super::statics::Static;
 use super::World;
 
 impl World {
@@ -28,5 +30,58 @@ impl World {
                 }
             }
         }
+    }
+}
+
+impl World {
+    /// Mechanical energy of the dynamic bodies: soft bodies' and cloths' kinetic, spring and
+    /// gravitational energy, plus the balls' kinetic and gravitational energy (potential
+    /// measured from y = 0), joules. The player's capsule is moved by its controller, not
+    /// counted.
+    pub fn energy(&self) -> f64 {
+        let env = self.config.step.environment;
+        let g = f64::from(-env.gravity.y);
+        self.bodies
+            .iter()
+            .map(|b| match &b.shape {
+                Shape::Deformable(d) => d.mesh.energy(&env),
+                Shape::Ball(ball) if ball.inv_mass > 0.0 => {
+                    let m = 1.0 / f64::from(ball.inv_mass);
+                    0.5 * m * f64::from(ball.vel.length_squared()) + m * g * f64::from(ball.pos.y)
+                }
+                _ => 0.0,
+            })
+            .sum()
+    }
+
+    /// Calls `f` with every dynamic point of the world: each particle of every soft body and
+    /// cloth, and each ball's centre; the second argument is the point's radius below which
+    /// it may rest on a surface (a ball's radius, 0 for particles).
+    pub fn for_each_point(&self, mut f: impl FnMut(Vec3, f32)) {
+        for b in &self.bodies {
+            match &b.shape {
+                Shape::Deformable(d) => d.mesh.particles.pos.iter().for_each(|&p| f(p, 0.0)),
+                Shape::Ball(ball) => f(ball.pos, ball.radius),
+                Shape::Capsule(_) => {}
+            }
+        }
+    }
+}
+
+impl World {
+    /// The height of the ground under (x, z): the highest heightfield or upward-facing plane
+    /// there, None when the world has neither. Boxes, spheres and meshes are not ground.
+    pub fn ground_height(&self, x: f32, z: f32) -> Option<f32> {
+        self.statics
+            .iter()
+            .filter_map(|s| match &s.shape {
+                Static::Heightfield(h) => Some(h.height(x, z)),
+                // Points on the plane satisfy normal . p = offset.
+                Static::Plane { normal, offset } if normal.y > 1e-3 => {
+                    Some((offset - normal.x * x - normal.z * z) / normal.y)
+                }
+                _ => None,
+            })
+            .reduce(f32::max)
     }
 }
