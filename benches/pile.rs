@@ -1,4 +1,4 @@
-//! World step cost of the pile problem (`wobble::lab::pile`): the game's jelly cubes in a walled
+//! World step cost of the pile problem (`wobble::bench::pile`): the game's jelly cubes in a walled
 //! pen, while the heap forms (from 1 s after the drop), once it has settled (5 s, 200 cubes only)
 //! and with every cube asleep.
 //!
@@ -8,7 +8,7 @@
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion};
-use wobble::lab::pile::{inner_half_for, pen_config, Pen};
+use wobble::bench::pile::{inner_half_for, pen_config, Pen};
 
 const DT: f32 = 1.0 / 60.0;
 

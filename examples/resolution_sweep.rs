@@ -8,7 +8,7 @@
 use std::time::Instant;
 
 use glam::Vec3;
-use wobble::lab::peers::peer_cloth_desc;
+use wobble::bench::peers::peer_cloth_desc;
 use wobble::physics::{
     build_cloth, build_soft_body, Environment, SoftBodyDesc, StepConfig, Stepper,
 };

@@ -13,13 +13,17 @@
 //! [`extract`] (a CPU snapshot of one frame) -> [`render`] (the only module that uses wgpu)
 //! -> [`platform`] (browser canvas or native headless capture). [`app`] runs the
 //! fixed-timestep loop that ties them together and is shared by every platform.
-//! [`physics`] is the mass-spring core (pure Rust) and [`lab`] measures its integrators.
+//! [`physics`] is the mass-spring core (pure Rust), `lab` (native only) measures its integrators
+//! and [`bench`] holds the benchmark problems.
 
 #![warn(missing_docs)]
 
 pub mod app;
+pub mod bench;
 pub mod extract;
 pub mod game;
+// Native only: it writes files and reads the clock.
+#[cfg(not(target_arch = "wasm32"))]
 pub mod lab;
 pub mod physics;
 pub mod platform;

@@ -3,7 +3,7 @@
 //! never pumps energy; a diverging step says so and is undone; exported seams weld.
 
 use glam::Vec3;
-use wobble::lab::peers::peer_cloth_desc;
+use wobble::bench::peers::peer_cloth_desc;
 use wobble::physics::{
     build_cloth, build_soft_body, Cloth, ClothDesc, Environment, Integrator, PhysicsError,
     SoftBodyDesc, SpringMesh, StepConfig, Stepper,

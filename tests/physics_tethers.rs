@@ -3,7 +3,7 @@
 //! bad tether is named, and tethers only ever take energy out.
 
 use glam::Vec3;
-use wobble::lab::peers::peer_cloth_desc;
+use wobble::bench::peers::peer_cloth_desc;
 use wobble::physics::{
     build_cloth, Cloth, ClothDesc, Environment, Integrator, PhysicsError, StepConfig, Stepper,
     Tether,

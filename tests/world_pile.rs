@@ -2,7 +2,7 @@
 //! bounded number of contacts per particle, and no particle ends a step inside a wall or below
 //! the ground by more than 1 cm (the contact skin is 2 cm on top of that).
 
-use wobble::lab::pile::{inner_half_for, pen_config, Pen};
+use wobble::bench::pile::{inner_half_for, pen_config, Pen};
 
 #[test]
 fn two_hundred_game_cubes_heap_in_the_pen_with_bounded_contacts_and_walls_that_hold() {

@@ -3,7 +3,7 @@
 //! of `wobble pile` takes about 20 s to sleep; docs/collisions.md has its numbers).
 
 use glam::Vec3;
-use wobble::lab::pile::{inner_half_for, pen_config, Pen};
+use wobble::bench::pile::{inner_half_for, pen_config, Pen};
 use wobble::physics::world::{Material, SphereDesc};
 
 const DT: f32 = 1.0 / 60.0;

@@ -316,7 +316,7 @@ const STACK_GAIN: f64 = 0.005;
 /// start (kinetic, springs and height), where it once went from 8.5 kJ to 484 kJ at 5 s.
 #[test]
 fn two_hundred_cubes_piling_in_a_pen_never_gain_energy() {
-    use wobble::lab::pile::{inner_half_for, pen_config, Pen};
+    use wobble::bench::pile::{inner_half_for, pen_config, Pen};
     let mut pen = Pen::new(200, pen_config(inner_half_for(200))).expect("pen");
     let cubes = pen.cubes.clone();
     let e0 = energy(&pen.world, &cubes);

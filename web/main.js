@@ -1,6 +1,12 @@
 // Embedding API: `mount(canvas, { scene, steps, shadows, msaa })` starts Wobble in any canvas and returns a
-// small read-only handle. The canvas follows its CSS size times devicePixelRatio.
-import init, { physicsHash, replayHash, sceneHash, startWobble } from '../pkg/wobble.js';
+// small read-only handle. Every argument is checked (web/checks.js): a bad one throws, naming it. The canvas follows its CSS size times devicePixelRatio.
+import init, { builtinScenes, physicsHash, replayHash, sceneHash, startWobble } from '../pkg/wobble.js';
+import { boolean, knownKeys, oneOf, settingValue, text, wholeNumber } from './checks.js';
+
+/** Most steps a hash call may run (about 5 minutes of the level at 120 Hz). */
+const MAX_HASH_STEPS = 36000;
+/** Largest `steps` limit for mount (the simulation stops there). */
+const MAX_STEP_LIMIT = 2 ** 31 - 1;
 
 const NO_WEBGPU = 'Wobble needs WebGPU, and this browser does not offer it.\n' +
   'Try a current Chrome, Edge or Firefox, or enable WebGPU in the browser settings.';
@@ -11,13 +17,25 @@ export function showMessage(element, text) {
   element.hidden = false;
 }
 
-/** Starts Wobble in `canvas`; rejects with a readable message when it cannot. */
-export async function mount(canvas, { scene = 'basic', steps, shadows = 'volumes', msaa = 4 } = {}) {
+/** Starts Wobble in `canvas`; rejects with a readable message when it cannot (no WebGPU, a bad
+ *  option: nothing starts then). */
+export async function mount(canvas, options = {}) {
   const loadMs = performance.now();
+  knownKeys('mount options', options, ['scene', 'steps', 'shadows', 'msaa']);
+  const { scene = 'basic', steps, shadows = 'volumes', msaa = 4 } = options;
+  if (!(canvas instanceof HTMLCanvasElement)) {
+    throw new TypeError(`mount: the first argument must be a <canvas>, got ${String(canvas)}`);
+  }
+  text('mount: scene', scene);
+  if (steps !== undefined) wholeNumber('mount: steps', steps, 0, MAX_STEP_LIMIT);
+  oneOf('mount: shadows', shadows, ['volumes', 'maps']);
+  oneOf('mount: msaa', msaa, [1, 4]);
   if (!navigator.gpu) throw new Error(NO_WEBGPU);
-  await init();
+  const wasm = await init();
+  const scenes = builtinScenes();
+  oneOf('mount: scene', scene, scenes);
   sizeCanvas(canvas, canvas.clientWidth, canvas.clientHeight, window.devicePixelRatio);
-  const app = await startWobble(canvas, scene, steps, msaa === 1 ? 1 : 4);
+  const app = await startWobble(canvas, scene, steps, msaa);
   app.setShadowMode(shadows);
   let firstFrameMs = null;
   let running = true;
@@ -25,10 +43,16 @@ export async function mount(canvas, { scene = 'basic', steps, shadows = 'volumes
   new ResizeObserver((entries) => {
     const entry = entries[entries.length - 1];
     const box = entry.devicePixelContentBoxSize?.[0];
-    if (box) {
+    const { width, height } = entry.contentRect;
+    const dpr = window.devicePixelRatio;
+    // The exact device-pixel box when the browser's agrees with the ratio; an emulated ratio
+    // (devtools, test drivers) changes devicePixelRatio but not that box.
+    const agrees = box && Math.abs(box.inlineSize - width * dpr) <= 1.5 &&
+      Math.abs(box.blockSize - height * dpr) <= 1.5;
+    if (agrees) {
       setSize(canvas, box.inlineSize, box.blockSize);
     } else {
-      sizeCanvas(canvas, entry.contentRect.width, entry.contentRect.height, window.devicePixelRatio);
+      sizeCanvas(canvas, width, height, dpr);
     }
     app.resize(canvas.width, canvas.height);
   }).observe(canvas);
@@ -48,16 +72,22 @@ export async function mount(canvas, { scene = 'basic', steps, shadows = 'volumes
 
   return Object.freeze({
     /** Frame number, simulated time, adapter and backend names, timings. */
-    stats: () => ({ ...app.stats(), loadMs, firstFrameMs }),
+    stats: () => ({ ...app.stats(), loadMs, firstFrameMs, wasmBytes: wasm.memory.buffer.byteLength }),
     /** Hash of the physics state after `steps` steps of the determinism scenario. */
-    physicsHash: (steps) => physicsHash(steps),
+    physicsHash: (steps) => physicsHash(wholeNumber('physicsHash: steps', steps, 0, MAX_HASH_STEPS)),
     /** Hash of a built-in scene's game state (collision world included) after `steps` steps. */
-    sceneHash: (name, steps) => sceneHash(name, steps),
+    sceneHash: (name, steps) => sceneHash(
+      oneOf('sceneHash: name', name, scenes),
+      wholeNumber('sceneHash: steps', steps, 0, MAX_HASH_STEPS),
+    ),
+    /** The running game's state hash: equal before and after anything that changes nothing. */
+    stateHash: () => app.stateHash(),
     /** Shadows: 'volumes' (stencil shadow volumes) or 'maps' (shadow maps). */
-    setShadowMode: (mode) => app.setShadowMode(mode),
+    setShadowMode: (mode) => app.setShadowMode(oneOf('setShadowMode: mode', mode, ['volumes', 'maps'])),
     /** Plays the replay file at `url` headless in its scene; resolves to the game's state hash,
      *  equal to `wobble replay --input FILE` natively. */
     replay: async (url) => {
+      text('replay: url', url);
       const response = await fetch(url);
       if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
       return replayHash(await response.text(), url);
@@ -74,9 +104,9 @@ export async function mount(canvas, { scene = 'basic', steps, shadows = 'volumes
     params: () => JSON.parse(app.params()),
     /** Sets one setting by key (e.g. `substeps`, `jelly.volume.stiffness`, `overlay.springs`);
      *  throws a readable error for a bad key or value. */
-    setParam: (key, value) => app.setParam(key, String(value)),
+    setParam: (key, value) => app.setParam(text('setParam: key', key), settingValue(`setParam: ${key}`, value)),
     /** Pauses (true) or resumes the simulation (P); frames keep drawing. */
-    setPaused: (paused) => app.setPaused(Boolean(paused)),
+    setPaused: (paused) => app.setPaused(boolean('setPaused: paused', paused)),
     /** One fixed step (N), meant for while paused. */
     step: () => app.step(),
     /** Stops the animation loop. */

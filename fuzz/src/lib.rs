@@ -52,10 +52,10 @@ fn check_scene_error(e: &SceneError) {
     match e {
         SceneError::Parse { line, message, .. } => {
             assert!(*line >= 1 && !message.is_empty(), "no place: {text}");
-            assert!(
-                !message.contains("f32") && !message.contains("u32"),
-                "Rust types: {text}"
-            );
+            let rust_type = ["f32", "f64", "u32", "usize", "struct "]
+                .iter()
+                .any(|t| message.contains(&format!("expected {t}")));
+            assert!(!rust_type, "Rust types: {text}");
         }
         SceneError::Invalid { field, problem, .. } => {
             assert!(!field.is_empty() && !problem.is_empty(), "no field: {text}");

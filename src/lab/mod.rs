@@ -1,8 +1,6 @@
 //! The integrator lab: work-precision, stability and soak measurements written as CSV, SVG and a
 //! markdown report (`cargo run --release -- lab --out docs/lab`).
 
-pub mod peers;
-pub mod pile;
 mod problems;
 mod report;
 mod soak;

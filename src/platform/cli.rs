@@ -308,7 +308,7 @@ fn peers(problem: Option<&str>, flags: &Result<Flags<'_>, String>) -> Result<(),
         Some("cloth") => {
             let n = flags.number("n")?.ok_or("--n is required")?;
             let k = flags.number("k")?.ok_or("--k is required")?;
-            let setting = crate::lab::peers::PeerSetting {
+            let setting = crate::bench::peers::PeerSetting {
                 substeps: flags.number("substeps")?.ok_or("--substeps is required")?,
                 iterations: flags
                     .number("iterations")?

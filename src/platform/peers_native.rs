@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use crate::lab::peers::{PeerCloth, PeerHeap, PeerSetting, PeerSphere};
+use crate::bench::peers::{PeerCloth, PeerHeap, PeerSetting, PeerSphere};
 
 /// One untimed run of `frames` frames of the peer cloth that records the centre height of every
 /// frame, the end stretch and whether it exploded; then `runs` timed runs (ms per frame of each).

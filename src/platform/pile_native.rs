@@ -4,7 +4,7 @@
 use std::io::{self, Write};
 use std::time::Instant;
 
-use crate::lab::pile::{inner_half_for, pen_config, Pen};
+use crate::bench::pile::{inner_half_for, pen_config, Pen};
 
 /// Steps `cubes` cubes for `seconds` of simulated time at 1/60 s and prints a markdown table row
 /// every `every` seconds (ms per step averaged over the interval, stats of its last step).

@@ -31,6 +31,15 @@ pub struct Wobble {
     render_cpu_ms: f64,
 }
 
+/// The built-in scene names (the page loads only these).
+#[wasm_bindgen(js_name = builtinScenes)]
+pub fn builtin_scenes() -> Vec<String> {
+    crate::scene::BUILTIN_SCENES
+        .iter()
+        .map(|(name, _)| (*name).to_owned())
+        .collect()
+}
+
 /// The physics determinism hash of `steps` steps, as hex: equal to `wobble hash --steps N`
 /// natively when the step is bit-identical across native and wasm32.
 #[wasm_bindgen(js_name = physicsHash)]
@@ -191,6 +200,12 @@ impl Wobble {
     #[wasm_bindgen(js_name = throwBall)]
     pub fn throw_ball(&mut self) {
         self.input.throw = true;
+    }
+
+    /// The running game's state hash, as hex (changes whenever the simulation does).
+    #[wasm_bindgen(js_name = stateHash)]
+    pub fn state_hash(&self) -> String {
+        format!("{:016x}", self.app.game().state_hash())
     }
 
     /// Starts the scene again (R).

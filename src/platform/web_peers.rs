@@ -1,6 +1,6 @@
 //! The peer bench's problems for JavaScript (`web/bench/peers.mjs` times them next to ammo.js).
 
-use crate::lab::peers::{PeerCloth, PeerHeap, PeerSetting, PeerSphere};
+use crate::bench::peers::{PeerCloth, PeerHeap, PeerSetting, PeerSphere};
 use wasm_bindgen::prelude::*;
 
 /// The hanging peer cloth (see [`PeerCloth`]).

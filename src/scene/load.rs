@@ -383,6 +383,13 @@ impl Validator<'_> {
             self.position(&format!("cloths[{i}].origin"), &c.origin)?;
             self.nonzero_direction(&format!("cloths[{i}].u_axis"), &c.u_axis)?;
             self.nonzero_direction(&format!("cloths[{i}].v_axis"), &c.v_axis)?;
+            let (u, v) = (glam::Vec3::from(c.u_axis), glam::Vec3::from(c.v_axis));
+            if u.cross(v).length_squared() <= 1e-6 * u.length_squared() * v.length_squared() {
+                return Err(self.fail(
+                    format!("cloths[{i}].v_axis"),
+                    "must not be parallel to u_axis (the sheet would have no area)",
+                ));
+            }
             self.length(&format!("cloths[{i}].spacing"), c.spacing)?;
             if c.resolution.iter().any(|r| !(2..=128).contains(r)) {
                 return Err(self.fail(
@@ -558,6 +565,17 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.starts_with("tail.json:1:"), "{err}");
+    }
+
+    #[test]
+    fn parallel_cloth_axes_are_refused() {
+        let err = edited("level", |j| {
+            j["cloths"][0]["v_axis"] = j["cloths"][0]["u_axis"].clone()
+        });
+        assert_eq!(
+            err,
+            "edited.json: `cloths[0].v_axis` must not be parallel to u_axis (the sheet would have no area)"
+        );
     }
 
     #[test]

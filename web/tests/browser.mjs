@@ -7,7 +7,7 @@ import { join } from 'node:path';
 
 export const BASE_URL = process.env.WOBBLE_URL ?? 'http://127.0.0.1:8000/';
 
-const FLAGS = [
+export const FLAGS = [
   '--no-sandbox', '--disable-quic', '--no-first-run', '--disable-background-networking',
   '--disable-component-update', '--disable-sync',
   '--enable-unsafe-webgpu', '--use-vulkan=swiftshader', '--use-angle=swiftshader',
@@ -17,14 +17,14 @@ const FLAGS = [
 ];
 
 /** A fresh browser profile with one page of the given CSS size; `close()` removes it all. */
-export async function openBrowser({ width = 320, height = 180, flags = FLAGS } = {}) {
+export async function openBrowser({ width = 320, height = 180, flags = FLAGS, scale = 1 } = {}) {
   const profile = mkdtempSync(join(tmpdir(), 'wobble-chromium-'));
   const context = await chromium.launchPersistentContext(profile, {
     executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
     headless: true,
     args: flags,
     viewport: { width, height },
-    deviceScaleFactor: 1,
+    deviceScaleFactor: scale,
   });
   const page = context.pages()[0] ?? await context.newPage();
   const consoleErrors = [];

@@ -37,12 +37,19 @@ test('frames advance and the console stays clean', async () => {
 });
 
 test('canvas follows the window size and devicePixelRatio', async () => {
-  const browser = await openBrowser({ width: 300, height: 200 });
+  // A HiDPI screen: the canvas has two device pixels per CSS pixel each way.
+  const browser = await openBrowser({ width: 300, height: 200, scale: 2 });
   try {
     await browser.page.goto(`${BASE_URL}?scene=basic`);
-    await waitForStats(browser.page, (s) => s.frame >= 2 && s.width === 300 && s.height === 200);
+    assert.equal(await browser.page.evaluate(() => window.devicePixelRatio), 2);
+    await waitForStats(browser.page, (s) => s.frame >= 2 && s.width === 600 && s.height === 400);
+    const canvas = await browser.page.evaluate(() => {
+      const c = document.getElementById('wobble');
+      return { width: c.width, height: c.height, css: c.getBoundingClientRect().width };
+    });
+    assert.deepEqual(canvas, { width: 600, height: 400, css: 300 });
     await browser.page.setViewportSize({ width: 240, height: 160 });
-    const resized = await waitForStats(browser.page, (s) => s.width === 240 && s.height === 160);
+    const resized = await waitForStats(browser.page, (s) => s.width === 480 && s.height === 320);
     assert.equal(resized.error, undefined);
     assert.deepEqual(browser.consoleErrors, []);
   } finally {
