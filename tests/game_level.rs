@@ -21,7 +21,7 @@ fn terrain_of(game: &Game) -> Heightfield {
         spacing: grid.spacing,
         columns: grid.samples,
         rows: grid.samples,
-        heights: grid.heights,
+        heights: grid.heights.to_vec(),
         material: Material::DEFAULT,
     })
     .expect("terrain is valid")

@@ -52,18 +52,30 @@ pub struct LineVertex {
     pub color: [f32; 3],
 }
 
+/// `GpuInstance::material.z` of a deforming body: normals from each triangle.
+pub const NORMALS_FACE: f32 = 0.0;
+/// `material.z`: smooth normals computed on the CPU.
+pub const NORMALS_SMOOTH: f32 = 1.0;
+/// `material.z`: position minus the centre (in `normal_from_local[i].w`), signed per vertex.
+pub const NORMALS_SPHERE: f32 = 2.0;
+/// `material.w`: the jelly shading of closed bodies (rim light, scatter).
+pub const SHADING_JELLY: f32 = 1.0;
+/// `material.w`: plain shading; a deforming sheet's shadow volume is lifted off it.
+pub const SHADING_SHEET: f32 = 0.0;
+
 /// Per-instance vertex data. Mirrored by `InstanceIn` in `shaders/common.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct GpuInstance {
     /// Model matrix columns.
     pub world_from_local: [[f32; 4]; 4],
-    /// Inverse-transpose of the model matrix, first three columns (w of each unused).
+    /// Inverse-transpose of the model matrix, first three columns; for a deforming body the
+    /// `w`s hold its centre (for [`NORMALS_SPHERE`]), otherwise unused.
     pub normal_from_local: [[f32; 4]; 3],
     /// Linear albedo; a unused (1).
     pub albedo: [f32; 4],
-    /// x: checker tile (0 = plain), y: specular strength, z: deforming normal mode, w: 1 for
-    /// jelly shading.
+    /// x: checker tile (0 = plain), y: specular strength, z: a deforming body's `NORMALS_*`,
+    /// w: `SHADING_*`.
     pub material: [f32; 4],
 }
 

@@ -5,10 +5,54 @@ mod gpu;
 mod overlays;
 
 pub use gpu::{GpuGlobals, GpuInstance, GpuLight, LineVertex, LIGHT_UNIFORM_STRIDE};
+
+/// How a deforming body's normals are made each frame (the renderer's copy of the scene's
+/// choice).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum NormalMode {
+    /// Each triangle's normal, computed in the vertex shader.
+    #[default]
+    Face,
+    /// Smooth with a crease angle, on the CPU.
+    Smooth,
+    /// Position minus centre, with a per-vertex sign for concave parts.
+    Sphere,
+}
+
+impl From<crate::scene::NormalMode> for NormalMode {
+    fn from(mode: crate::scene::NormalMode) -> Self {
+        match mode {
+            crate::scene::NormalMode::Face => Self::Face,
+            crate::scene::NormalMode::Smooth => Self::Smooth,
+            crate::scene::NormalMode::Sphere => Self::Sphere,
+        }
+    }
+}
+
+/// Height samples on a square grid: the terrain collider's, for the renderer's mesh.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeightSamples {
+    /// (x, z) of sample (0, 0).
+    pub origin: [f32; 2],
+    /// Distance between samples, metres.
+    pub spacing: f32,
+    /// Samples per side.
+    pub samples: u32,
+    /// Row-major heights: sample (i, j) is `heights[j * samples + i]`. The same `Arc` every
+    /// frame (the renderer rebuilds its mesh only for a new one).
+    pub heights: Arc<[f32]>,
+}
+
+/// A geodesic sphere of radius 1 (positions, which are also its normals, and triangle
+/// indices): the shape the renderer's sphere and capsule meshes are made of.
+pub fn unit_icosphere(levels: u32) -> (Vec<Vec3>, Vec<u32>) {
+    let shape = crate::scene::shapes::icosphere(levels);
+    (shape.positions, shape.indices)
+}
 pub use overlays::{extract_overlays, Overlays, MAX_OVERLAY_LINES};
 
 use crate::game::Game;
-use crate::scene::{NormalMode, TerrainGrid};
+use gpu::{NORMALS_FACE, NORMALS_SMOOTH, NORMALS_SPHERE, SHADING_JELLY, SHADING_SHEET};
 use glam::{Mat4, Quat, Vec3, Vec4};
 use std::ops::Range;
 use std::sync::Arc;
@@ -132,8 +176,8 @@ pub struct ExtractedFrame {
 /// Heightfield terrain: static, so the renderer builds its mesh once per grid it is given.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ExtractedTerrain {
-    /// The height samples (the same `Arc` every frame: the renderer rebuilds only on a new one).
-    pub grid: Arc<TerrainGrid>,
+    /// The height samples.
+    pub grid: HeightSamples,
     /// Linear albedo.
     pub albedo: Vec3,
     /// World-space checker tile size (0 = plain).
@@ -256,7 +300,12 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
     out.instances.clear();
     let g = &scene.ground;
     out.terrain = game.terrain.as_ref().map(|grid| ExtractedTerrain {
-        grid: Arc::clone(grid),
+        grid: HeightSamples {
+            origin: grid.origin,
+            spacing: grid.spacing,
+            samples: grid.samples,
+            heights: Arc::clone(&grid.heights),
+        },
         albedo: srgb_to_linear(g.color),
         checker_tile: g.tile,
     });
@@ -370,10 +419,38 @@ fn extract_deformables(game: &Game, out: &mut ExtractedFrame) {
             two_sided: body.two_sided,
             grid: body.grid,
             centre,
-            normals: body.normals,
+            normals: body.normals.into(),
             crease_cos: body.crease_cos,
             albedo: srgb_to_linear(body.color),
         });
+    }
+}
+
+impl ExtractedDeformable {
+    /// The GPU layout of this body's instance: positions are already in world space; the
+    /// sphere centre rides in the `w` of the normal matrix's columns.
+    pub fn to_gpu(&self) -> GpuInstance {
+        let c = self.centre;
+        let normals = match self.normals {
+            NormalMode::Face => NORMALS_FACE,
+            NormalMode::Smooth => NORMALS_SMOOTH,
+            NormalMode::Sphere => NORMALS_SPHERE,
+        };
+        // Jelly (a closed body) is glossier and gets the jelly shading; cloth is matte.
+        let (specular, shading) = match self.two_sided {
+            true => (0.25, SHADING_SHEET),
+            false => (0.6, SHADING_JELLY),
+        };
+        GpuInstance {
+            world_from_local: Mat4::IDENTITY.to_cols_array_2d(),
+            normal_from_local: [
+                [1.0, 0.0, 0.0, c.x],
+                [0.0, 1.0, 0.0, c.y],
+                [0.0, 0.0, 1.0, c.z],
+            ],
+            albedo: self.albedo.extend(1.0).to_array(),
+            material: [0.0, specular, normals, shading],
+        }
     }
 }
 

@@ -61,7 +61,7 @@ pub fn build_level(scene: &SceneDesc) -> Result<(World, Option<TerrainGrid>), Bo
                     spacing: grid.spacing,
                     columns: grid.samples,
                     rows: grid.samples,
-                    heights: grid.heights.clone(),
+                    heights: grid.heights.to_vec(),
                     material: GROUND,
                 })
                 .map_err(named("ground.terrain"))?;

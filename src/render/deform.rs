@@ -4,7 +4,7 @@
 use super::normals::{corner_normals, grid_normals, VertexAdjacency};
 use super::shadow_volume::{ShadowVolumeMesh, Sidedness};
 use crate::extract::ExtractedDeformable;
-use crate::scene::NormalMode;
+use crate::extract::NormalMode;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 use wgpu::util::DeviceExt;
@@ -210,13 +210,12 @@ impl DeformGpu {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::shapes;
 
     #[test]
     fn a_convex_ball_has_every_sign_positive() {
-        let ball = shapes::icosphere(1);
-        let tris: Vec<[u32; 3]> = ball.indices.chunks(3).map(|t| [t[0], t[1], t[2]]).collect();
-        assert!(concavity_signs(&ball.positions, &tris, Vec3::ZERO)
+        let (positions, indices) = crate::extract::unit_icosphere(1);
+        let tris: Vec<[u32; 3]> = indices.chunks(3).map(|t| [t[0], t[1], t[2]]).collect();
+        assert!(concavity_signs(&positions, &tris, Vec3::ZERO)
             .iter()
             .all(|&s| s == 1.0));
     }

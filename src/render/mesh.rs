@@ -54,27 +54,27 @@ impl MeshData {
         mesh
     }
 
-    /// A geodesic sphere of radius 1 with smooth normals (see [`crate::scene::shapes::icosphere`]).
+    /// A geodesic sphere of radius 1 with smooth normals (see [`crate::extract::unit_icosphere`]).
     pub fn icosphere(levels: u32) -> Self {
-        let shape = crate::scene::shapes::icosphere(levels);
+        let (positions, indices) = crate::extract::unit_icosphere(levels);
         let mut mesh = Self::default();
-        for p in shape.positions {
+        for p in positions {
             mesh.push_vertex(p, p);
         }
-        mesh.indices = shape.indices;
+        mesh.indices = indices;
         mesh
     }
 
     /// A capsule of radius 1 along Y: the icosphere's halves moved `core` up and down (the
     /// triangles across the equator become its side). Closed, like the sphere.
     pub fn capsule(levels: u32, core: f32) -> Self {
-        let shape = crate::scene::shapes::icosphere(levels);
+        let (positions, indices) = crate::extract::unit_icosphere(levels);
         let mut mesh = Self::default();
-        for p in shape.positions {
+        for p in positions {
             let shift = if p.y >= 0.0 { core } else { -core };
             mesh.push_vertex(p + Vec3::Y * shift, p);
         }
-        mesh.indices = shape.indices;
+        mesh.indices = indices;
         mesh
     }
 

@@ -67,6 +67,9 @@ pub struct Renderer {
     maps: ShadowMapGpu,
     /// This frame's shadow-map matrices (sun first, then six per point light).
     map_matrices: Vec<Mat4>,
+    /// Per light of this frame: whether shadow-map mode gave it a map to draw (CPU state, not
+    /// read back from the GPU layout).
+    light_has_map: Vec<bool>,
     /// Per-pass GPU timing, when a benchmark or the HUD asked for it.
     timer: Option<PassTimer>,
     /// The HUD's timing: read without waiting.
@@ -192,6 +195,7 @@ impl Renderer {
             shadow_mode: ShadowMode::default(),
             maps,
             map_matrices: Vec::with_capacity(MAX_SHADOW_MATRICES),
+            light_has_map: Vec::with_capacity(MAX_LIGHTS),
             timer: None,
             timer_async: false,
             gpu_ms: None,
@@ -599,9 +603,9 @@ impl Renderer {
         if !self
             .terrain
             .as_ref()
-            .is_some_and(|g| Arc::ptr_eq(&g.grid, &t.grid))
+            .is_some_and(|g| Arc::ptr_eq(&g.grid.heights, &t.grid.heights))
         {
-            self.terrain = Some(GpuTerrain::new(device, Arc::clone(&t.grid)));
+            self.terrain = Some(GpuTerrain::new(device, t.grid.clone()));
         }
         self.terrain_draw = Some(self.instance_scratch.len() as u32);
         let instance = ExtractedInstance {
@@ -651,28 +655,9 @@ impl Renderer {
             }
             let gpu = slot.get_or_insert_with(|| DeformGpu::new(device, body, positions));
             gpu.update(queue, body, positions);
-            let mode = match body.normals {
-                crate::scene::NormalMode::Face => 0.0,
-                crate::scene::NormalMode::Smooth => 1.0,
-                crate::scene::NormalMode::Sphere => 2.0,
-            };
-            let c = body.centre;
             self.deform_draws
                 .push((body.key, self.instance_scratch.len() as u32));
-            self.instance_scratch.push(GpuInstance {
-                world_from_local: glam::Mat4::IDENTITY.to_cols_array_2d(),
-                normal_from_local: [
-                    [1.0, 0.0, 0.0, c.x],
-                    [0.0, 1.0, 0.0, c.y],
-                    [0.0, 0.0, 1.0, c.z],
-                ],
-                albedo: body.albedo.extend(1.0).to_array(),
-                // Jelly (a closed body) is glossier and gets the jelly shading; cloth is matte.
-                material: match body.two_sided {
-                    true => [0.0, 0.25, mode, 0.0],
-                    false => [0.0, 0.6, mode, 1.0],
-                },
-            });
+            self.instance_scratch.push(body.to_gpu());
         }
     }
 }

@@ -4,15 +4,14 @@
 use super::gpu_mesh::bind_geometry;
 use super::mesh::{GpuVertex, MeshData};
 use super::normals::grid_normals;
-use crate::scene::TerrainGrid;
+use crate::extract::HeightSamples;
 use glam::Vec3;
-use std::sync::Arc;
 use wgpu::util::DeviceExt;
 
 /// Vertex and index buffers of one terrain grid.
 pub struct GpuTerrain {
     /// The grid it was built from (rebuilt only when the frame brings another).
-    pub grid: Arc<TerrainGrid>,
+    pub grid: HeightSamples,
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     /// Index count.
@@ -20,7 +19,7 @@ pub struct GpuTerrain {
 }
 
 /// Positions, upward normals and triangles (counter-clockwise seen from above) of a grid.
-pub fn terrain_mesh(grid: &TerrainGrid) -> MeshData {
+pub fn terrain_mesh(grid: &HeightSamples) -> MeshData {
     let n = grid.samples as usize;
     let positions: Vec<Vec3> = (0..n * n)
         .map(|k| {
@@ -58,7 +57,7 @@ pub fn terrain_mesh(grid: &TerrainGrid) -> MeshData {
 
 impl GpuTerrain {
     /// Uploads `grid`'s mesh.
-    pub fn new(device: &wgpu::Device, grid: Arc<TerrainGrid>) -> Self {
+    pub fn new(device: &wgpu::Device, grid: HeightSamples) -> Self {
         let mesh = terrain_mesh(&grid);
         let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("terrain vertices"),
@@ -90,11 +89,11 @@ mod tests {
 
     #[test]
     fn terrain_faces_up_and_follows_the_samples() {
-        let grid = TerrainGrid {
+        let grid = HeightSamples {
             origin: [-1.0, -1.0],
             spacing: 1.0,
             samples: 3,
-            heights: vec![0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+            heights: vec![0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0].into(),
         };
         let mesh = terrain_mesh(&grid);
         assert_eq!(mesh.indices.len(), 4 * 6);

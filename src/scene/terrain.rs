@@ -12,8 +12,9 @@ pub struct TerrainGrid {
     pub spacing: f32,
     /// Samples per side.
     pub samples: u32,
-    /// Row-major heights: sample (i, j) is `heights[j * samples + i]`.
-    pub heights: Vec<f32>,
+    /// Row-major heights: sample (i, j) is `heights[j * samples + i]` (shared with the
+    /// renderer's copy of the frame, never copied).
+    pub heights: std::sync::Arc<[f32]>,
 }
 
 /// The terrain's analytic height at (x, z) (the grid interpolates it linearly).
@@ -49,7 +50,7 @@ pub fn terrain_grid(ground: &GroundDesc, terrain: &TerrainDesc) -> TerrainGrid {
         origin: [-half, -half],
         spacing,
         samples: n,
-        heights,
+        heights: heights.into(),
     }
 }
 

@@ -28,6 +28,7 @@ impl Renderer {
             LightKind::Directional { to_light } => fit_sun(-to_light, self.caster_bounds()),
             LightKind::Point { .. } => None,
         });
+        self.light_has_map.clear();
         for (light, gpu) in lights.iter().zip(self.light_scratch.iter_mut()) {
             let lookup = match light.kind {
                 LightKind::Directional { .. } => match sun {
@@ -52,6 +53,7 @@ impl Renderer {
                     }
                 }
             };
+            self.light_has_map.push(lookup.kind != MapLookup::NONE.kind);
             gpu.params[1] = lookup.kind;
             gpu.params[2] = lookup.normal_offset;
             gpu.params[3] = lookup.first_matrix;
@@ -84,11 +86,7 @@ impl Renderer {
         let mut first_face = 1;
         for (index, light) in lights.iter().enumerate() {
             // Lights whose lookup got no map (a sun without casters) have nothing to draw.
-            if !self
-                .light_scratch
-                .get(index)
-                .is_some_and(|g| g.params[1] > 0.5)
-            {
+            if !self.light_has_map.get(index).copied().unwrap_or(false) {
                 continue;
             }
             match light.kind {
