@@ -1,7 +1,7 @@
 //! The game's level on the collision world: bodies rest on the terrain, stay out of the walls,
 //! settle to sleep, and the whole game steps deterministically.
 
-use glam::{Quat, Vec2, Vec3};
+use glam::{Vec2, Vec3};
 use wobble::game::Game;
 use wobble::physics::world::{Heightfield, HeightfieldDesc, Material};
 use wobble::scene::{load_scene, terrain_grid};
@@ -33,9 +33,10 @@ fn depth_in_boxes(game: &Game, p: Vec3) -> f32 {
         .boxes
         .iter()
         .map(|b| {
-            let rot = Quat::from_rotation_y(b.yaw_degrees.to_radians());
-            let local = rot.inverse() * (p - Vec3::from_array(b.centre));
-            (Vec3::from_array(b.half_extents) - local.abs()).min_element()
+            // In the unit box's frame the box is ±1 on every axis (pitch included).
+            let local = b.world_from_local().inverse().transform_point3(p);
+            let half = Vec3::from_array(b.half_extents);
+            ((Vec3::ONE - local.abs()) * half).min_element()
         })
         .fold(0.0, f32::max)
 }

@@ -108,13 +108,17 @@ enum Change {
 
 /// A built-in scene with arbitrary edits: the structure stays scene-like, values go wild.
 pub fn scene_structured(data: &[u8]) -> Outcome {
+    match structured_scene(data) {
+        Some(bytes) => scene_json(&bytes),
+        None => Outcome::Skipped,
+    }
+}
+
+/// The scene file a structure-aware input makes (to reproduce a finding as plain JSON).
+pub fn structured_scene(data: &[u8]) -> Option<Vec<u8>> {
     let mut u = Unstructured::new(data);
-    let Ok(base) = u8::arbitrary(&mut u) else {
-        return Outcome::Skipped;
-    };
-    let Ok(edits) = Vec::<Edit>::arbitrary(&mut u) else {
-        return Outcome::Skipped;
-    };
+    let base = u8::arbitrary(&mut u).ok()?;
+    let edits = Vec::<Edit>::arbitrary(&mut u).ok()?;
     let (_, text) = BUILTIN_SCENES[usize::from(base) % BUILTIN_SCENES.len()];
     let Ok(mut json) = serde_json::from_str::<Value>(text) else {
         panic!("a built-in scene is not JSON");
@@ -123,10 +127,7 @@ pub fn scene_structured(data: &[u8]) -> Outcome {
         let count = count_nodes(&json);
         apply(&mut json, usize::from(edit.node) % count, &edit.change);
     }
-    match serde_json::to_vec(&json) {
-        Ok(bytes) => scene_json(&bytes),
-        Err(_) => Outcome::Skipped,
-    }
+    serde_json::to_vec(&json).ok()
 }
 
 fn count_nodes(v: &Value) -> usize {

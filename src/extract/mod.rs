@@ -52,8 +52,8 @@ pub fn unit_icosphere(levels: u32) -> (Vec<Vec3>, Vec<u32>) {
 pub use overlays::{extract_overlays, Overlays, MAX_OVERLAY_LINES};
 
 use crate::game::Game;
-use gpu::{NORMALS_FACE, NORMALS_SMOOTH, NORMALS_SPHERE, SHADING_JELLY, SHADING_SHEET};
 use glam::{Mat4, Quat, Vec3, Vec4};
+use gpu::{NORMALS_FACE, NORMALS_SMOOTH, NORMALS_SPHERE, SHADING_JELLY, SHADING_SHEET};
 use std::ops::Range;
 use std::sync::Arc;
 
@@ -322,11 +322,7 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
     for b in &scene.boxes {
         out.instances.push(ExtractedInstance {
             mesh: MeshKind::Cube,
-            world_from_local: Mat4::from_scale_rotation_translation(
-                Vec3::from_array(b.half_extents),
-                b.rotation(),
-                Vec3::from_array(b.centre),
-            ),
+            world_from_local: b.world_from_local(),
             albedo: srgb_to_linear(b.color),
             checker_tile: 0.0,
             specular: 0.2,

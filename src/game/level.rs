@@ -7,8 +7,8 @@ use crate::physics::world::{
     HeightfieldDesc, Material, PlaneDesc, StaticSphereDesc, TriMeshDesc, World, WorldConfig,
     WorldError,
 };
-use crate::physics::{unit_cube, StepConfig};
-use crate::scene::{terrain_grid, BoxDesc, SceneDesc, TerrainGrid};
+use crate::physics::StepConfig;
+use crate::scene::{shapes, terrain_grid, BoxDesc, SceneDesc, TerrainGrid};
 use glam::{Vec2, Vec3};
 
 /// Substep of the game's world: 1/480 s, the lab's choice for the XPBD default (8 at 60 Hz).
@@ -96,15 +96,14 @@ pub fn build_level(scene: &SceneDesc) -> Result<(World, Option<TerrainGrid>), Bo
     Ok((world, terrain))
 }
 
-/// A box as 8 corners and 12 outward triangles (the physics unit cube, placed).
+/// A box as 8 corners and 12 outward triangles (the unit box, placed).
 pub fn box_collider(b: &BoxDesc) -> TriMeshDesc {
     let half = Vec3::from_array(b.half_extents);
-    let rotation = b.rotation();
-    let centre = Vec3::from_array(b.centre);
-    let (corners, indices) = unit_cube();
+    let world_from_local = b.world_from_local();
+    let (corners, indices) = shapes::unit_box();
     let vertices = corners
         .iter()
-        .map(|&p| centre + rotation * (half * 2.0 * p))
+        .map(|&p| world_from_local.transform_point3(p))
         .collect();
     let triangles = indices.chunks(3).map(|t| [t[0], t[1], t[2]]).collect();
     TriMeshDesc {

@@ -36,23 +36,6 @@ pub fn state_hash(particles: &Particles) -> u64 {
     hash_vec3s(FNV_OFFSET, particles.pos.iter().chain(&particles.vel))
 }
 
-/// A unit cube as 8 vertices and 12 consistently wound triangles.
-pub(crate) fn unit_cube() -> (Vec<Vec3>, Vec<u32>) {
-    let p = (0..8u32)
-        .map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32) - 0.5)
-        .collect();
-    #[rustfmt::skip]
-    let idx = vec![
-        0, 2, 1, 1, 2, 3, // z = 0 (normal -z)
-        4, 5, 6, 5, 7, 6, // z = 1
-        0, 1, 4, 1, 5, 4, // y = 0
-        2, 6, 3, 3, 6, 7, // y = 1
-        0, 4, 2, 2, 4, 6, // x = 0
-        1, 3, 5, 3, 7, 5, // x = 1
-    ];
-    (p, idx)
-}
-
 /// Runs a fixed scenario (an 8 x 8 cloth pinned at two corners and a cube soft body, both under
 /// gravity with drag and the seed's clamp on some springs) for `steps` steps with every integrator
 /// in turn, and combines the state hashes. Equal results on two machines mean bit-identical physics.
@@ -67,11 +50,13 @@ pub fn reference_hash_run(steps: u32) -> u64 {
             stretch: SpringKindParams::new(200.0, 0.05).with_tolerance(0.2),
             ..ClothDesc::default()
         });
-        let (p, idx) = unit_cube();
+        let (p, idx) = crate::scene::shapes::unit_box();
         let body = build_soft_body(
             &p,
             &idx,
             &SoftBodyDesc {
+                // A 1 m cube.
+                scale: 0.5,
                 translation: Vec3::new(0.0, 1.0, 0.0),
                 ..SoftBodyDesc::default()
             },

@@ -17,7 +17,6 @@ pub mod world;
 
 pub use cloth::{build_cloth, Cloth, ClothDesc};
 pub use error::{DegenerateReason, PhysicsError};
-pub(crate) use hash::unit_cube;
 pub use hash::{hash_vec3s, reference_hash_run, state_hash, HASH_SEED};
 pub use integrate::{Integrator, StepConfig, Stepper};
 pub use mesh::SpringMesh;

@@ -321,6 +321,17 @@ impl BoxDesc {
         glam::Quat::from_rotation_y(self.yaw_degrees.to_radians())
             * glam::Quat::from_rotation_x(-self.pitch_degrees.to_radians())
     }
+
+    /// Places the unit box (±1, [`crate::scene::shapes::unit_box`]): scale by the half
+    /// extents, rotate, move to the centre. The collider, the drawn cube and the tests all use
+    /// this one transform.
+    pub fn world_from_local(&self) -> glam::Mat4 {
+        glam::Mat4::from_scale_rotation_translation(
+            glam::Vec3::from_array(self.half_extents),
+            self.rotation(),
+            glam::Vec3::from_array(self.centre),
+        )
+    }
 }
 
 fn default_true() -> bool {

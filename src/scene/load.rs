@@ -228,6 +228,29 @@ impl Validator<'_> {
         }
     }
 
+    /// Jellies must start apart: two whose inscribed spheres meet start inside each other,
+    /// which no contact resolves well (and 256 jellies in one place cost minutes per step).
+    fn jellies_apart(&self) -> Result<(), SceneError> {
+        let jellies = &self.scene.jellies;
+        for (i, a) in jellies.iter().enumerate() {
+            for (k, b) in jellies.iter().enumerate().take(i) {
+                let d2: f32 = (0..3).map(|c| (a.centre[c] - b.centre[c]).powi(2)).sum();
+                let reach = 0.5 * (a.size + b.size);
+                if d2 < reach * reach {
+                    return Err(self.fail(
+                        format!("jellies[{i}].centre"),
+                        &format!(
+                            "puts it inside jellies[{k}] (centres {:.3} m apart, closer than half \
+                             their sizes added, {reach:.3} m): jellies must start apart",
+                            d2.sqrt()
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Bodies, particles and springs in all, before anything is built.
     fn totals(&self) -> Result<(), SceneError> {
         let s = self.scene;
@@ -379,6 +402,7 @@ impl Validator<'_> {
             }
             self.velocity(&format!("jellies[{i}].velocity"), &j.velocity)?;
         }
+        self.jellies_apart()?;
         for (i, c) in s.cloths.iter().enumerate() {
             self.position(&format!("cloths[{i}].origin"), &c.origin)?;
             self.nonzero_direction(&format!("cloths[{i}].u_axis"), &c.u_axis)?;
@@ -565,6 +589,17 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.starts_with("tail.json:1:"), "{err}");
+    }
+
+    #[test]
+    fn jellies_that_start_inside_each_other_are_refused() {
+        let err = edited("jelly", |j| {
+            j["jellies"][1]["centre"] = j["jellies"][0]["centre"].clone()
+        });
+        assert!(
+            err.starts_with("edited.json: `jellies[1].centre` puts it inside jellies[0]"),
+            "{err}"
+        );
     }
 
     #[test]

@@ -84,6 +84,27 @@ pub fn icosphere(levels: u32) -> Shape {
     }
 }
 
+/// The unit box every box is placed from (by [`crate::scene::BoxDesc::world_from_local`]): 8
+/// corners at ±1 and 12 triangles wound counter-clockwise seen from outside. The renderer's
+/// cube has the same extent with split faces for flat normals.
+pub fn unit_box() -> (Vec<Vec3>, Vec<u32>) {
+    let corners = (0..8u32)
+        .map(|i| {
+            Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32) * 2.0 - 1.0
+        })
+        .collect();
+    #[rustfmt::skip]
+    let indices = vec![
+        0, 2, 1, 1, 2, 3, // z = -1
+        4, 5, 6, 5, 7, 6, // z = +1
+        0, 1, 4, 1, 5, 4, // y = -1
+        2, 6, 3, 3, 6, 7, // y = +1
+        0, 4, 2, 2, 4, 6, // x = -1
+        1, 3, 5, 3, 7, 5, // x = +1
+    ];
+    (corners, indices)
+}
+
 /// A cube of half extent 1 whose faces are `n` x `n` grids, exported the way a modelling
 /// package does: each face has its own vertices, so edges are split and need welding.
 pub fn cube_grid(n: u32) -> Shape {
