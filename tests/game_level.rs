@@ -122,19 +122,17 @@ fn the_thrown_ball_stays_inside_the_courtyard() {
     }
 }
 
+/// The level in another process gives the same state bits (the page's test compares wasm).
 #[test]
-fn the_game_steps_deterministically() {
-    let (mut a, mut b) = (level(), level());
-    for _ in 0..240 {
-        a.step(DT);
-        b.step(DT);
-    }
-    assert_eq!(a.state_hash(), b.state_hash());
-    let mut c = level();
-    for _ in 0..239 {
-        c.step(DT);
-    }
-    assert_ne!(a.state_hash(), c.state_hash());
+fn the_game_steps_the_same_in_another_process() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_wobble"))
+        .args(["hash", "--scene", "level", "--steps", "240"])
+        .output()
+        .expect("runs wobble");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let here = wobble::app::scene_hash("level", 240).expect("level");
+    assert_eq!(here, String::from_utf8_lossy(&out.stdout).trim());
+    assert_ne!(here, wobble::app::scene_hash("level", 239).expect("level"));
 }
 
 #[test]

@@ -87,12 +87,18 @@ fn run_scene(integrator: Integrator) -> u64 {
     state_hash(&body.mesh.particles)
 }
 
+/// The same run in another process (another address layout, another hasher seed) gives the
+/// same bits: only the inputs decide the result. (The page's test compares with wasm too.)
 #[test]
-fn two_runs_are_bit_identical() {
-    for integrator in Integrator::ALL {
-        assert_eq!(run_scene(integrator), run_scene(integrator), "{integrator}");
-    }
-    assert_eq!(reference_hash_run(50), reference_hash_run(50));
+fn a_run_in_another_process_is_bit_identical() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_wobble"))
+        .args(["hash", "--steps", "50"])
+        .output()
+        .expect("runs wobble");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let other = String::from_utf8_lossy(&out.stdout).trim().to_owned();
+    assert_eq!(format!("{:016x}", reference_hash_run(50)), other);
+    assert_ne!(reference_hash_run(50), reference_hash_run(49));
     // Different integrators really do different things.
     assert_ne!(run_scene(Integrator::Rk4), run_scene(Integrator::Xpbd));
 }

@@ -25,38 +25,64 @@ fn one_spring(k: f32, b: f32, m: f32, stretch: f32, kind: SpringKindParams) -> S
     mesh
 }
 
-#[test]
-fn symplectic_euler_oscillation_period_is_within_half_a_percent() {
+/// Period (relative error against the exact one) and the amplitude's growth (last swing's over
+/// the first) of an undamped spring at omega * dt = 0.05 over `steps` steps.
+fn oscillation(integrator: Integrator, steps: u32) -> (f32, f32) {
     let (k, m) = (400.0f32, 0.5f32);
     let omega = (k / m).sqrt();
     let dt = 0.05 / omega;
     let mut mesh = one_spring(k, 0.0, m, 0.1, SpringKindParams::new(0.0, 0.0));
     let config = StepConfig {
         environment: Environment::NONE,
-        ..StepConfig::new(Integrator::SymplecticEuler, dt)
+        ..StepConfig::new(integrator, dt)
     };
     let mut stepper = Stepper::new(config).unwrap();
-    // Times of upward zero crossings of the displacement, linearly interpolated.
-    let mut crossings = Vec::new();
+    // Times of upward zero crossings of the displacement, linearly interpolated, and the peak
+    // displacement of each swing.
+    let (mut crossings, mut peaks) = (Vec::new(), vec![0.0f32]);
     let mut prev = mesh.particles.pos[1].x - 1.0;
-    for n in 1..20_000 {
+    for n in 1..steps {
         stepper.step(&mut mesh).unwrap();
         let cur = mesh.particles.pos[1].x - 1.0;
         if prev < 0.0 && cur >= 0.0 {
             let frac = prev / (prev - cur);
             crossings.push((n as f32 - 1.0 + frac) * dt);
+            peaks.push(0.0);
+        }
+        if let Some(peak) = peaks.last_mut() {
+            *peak = peak.max(cur.abs());
         }
         prev = cur;
     }
-    assert!(crossings.len() > 10);
+    assert!(crossings.len() > 10, "{integrator:?}: too few swings");
     let period = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f32;
     let exact = 2.0 * std::f32::consts::PI / omega;
-    let rel = (period - exact).abs() / exact;
+    // The first and last full swings (the partial ones at the ends are left out).
+    let growth = peaks[peaks.len() - 2] / peaks[1];
+    ((period - exact).abs() / exact, growth)
+}
+
+#[test]
+fn symplectic_euler_keeps_period_and_amplitude_where_explicit_euler_does_not() {
+    // Analytically at omega * dt = 0.05: symplectic Euler's period is 0.0104 % short and its
+    // amplitude bounded; explicit Euler's is 0.083 % long and it grows 0.125 % per step.
+    let (period, growth) = oscillation(Integrator::SymplecticEuler, 20_000);
     assert!(
-        rel < 0.005,
-        "period {period} vs {exact} ({:.3} %)",
-        rel * 100.0
+        period < 2e-4,
+        "symplectic Euler: period off by {:.4} %",
+        period * 100.0
     );
+    assert!(
+        (growth - 1.0).abs() < 0.01,
+        "symplectic Euler: amplitude x{growth}"
+    );
+    let (period, growth) = oscillation(Integrator::ExplicitEuler, 2_000);
+    assert!(
+        period > 6e-4,
+        "explicit Euler: period off by only {:.4} %",
+        period * 100.0
+    );
+    assert!(growth > 2.0, "explicit Euler: amplitude only x{growth}");
 }
 
 /// A small deterministic generator so the test needs no dependency.

@@ -4,7 +4,7 @@ use std::fmt::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use glam::{DVec3, Vec3};
+use glam::DVec3;
 
 use super::problems::{self, Variant, FRAME, SPRING};
 use super::svg::{loglog, Series};
@@ -207,13 +207,11 @@ pub(crate) fn run(quick: bool) -> Result<WorkPrecision, LabError> {
     let ref_energy = (e0, fine.energy(&cloth_env));
     let mut cloth_convergence = Vec::new();
     for i in 0..finals.len().saturating_sub(1) {
-        let a: Vec<Vec3> = finals[i].iter().map(|p| p.as_vec3()).collect();
         let d: f64 = finals[i]
             .iter()
             .zip(&finals[i + 1])
             .map(|(x, y)| (*x - *y).length_squared())
             .sum();
-        let _ = a;
         cloth_convergence.push((
             ladder[i],
             (d / finals[i].len() as f64).sqrt() / CLOTH_SIZE * 100.0,

@@ -101,8 +101,9 @@ mod tests {
     }
 
     #[test]
-    fn reference_run_is_repeatable() {
-        assert_eq!(reference_hash_run(20), reference_hash_run(20));
+    fn reference_run_depends_on_its_steps() {
+        // Repeatability across processes is tests/physics_integrators.rs's.
+        assert_ne!(reference_hash_run(20), reference_hash_run(21));
         assert_ne!(reference_hash_run(20), 0);
     }
 }

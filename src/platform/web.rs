@@ -313,73 +313,78 @@ impl Wobble {
 
     /// Read-only numbers for tests and the HUD.
     pub fn stats(&self) -> Result<JsValue, JsError> {
-        let stats = js_sys::Object::new();
-        let set = |key: &str, value: JsValue| js_sys::Reflect::set(&stats, &key.into(), &value);
-        let js_err = |_| JsError::new("cannot build the stats object");
-        set("frame", (self.rendered_frames as f64).into()).map_err(js_err)?;
-        set("steps", (self.app.steps() as f64).into()).map_err(js_err)?;
-        set("simTime", self.app.sim_time().into()).map_err(js_err)?;
-        set("scene", self.scene_name.clone().into()).map_err(js_err)?;
-        set("adapter", self.ctx.adapter_name().into()).map_err(js_err)?;
-        set("backend", self.ctx.backend_name().into()).map_err(js_err)?;
-        set("width", self.config.width.into()).map_err(js_err)?;
-        set("height", self.config.height.into()).map_err(js_err)?;
-        let shadows = self.renderer.shadow_mode().name();
-        set("shadows", shadows.into()).map_err(js_err)?;
         let game = self.app.game();
         let world = game.world.stats();
         let substeps = f64::from(world.substeps.max(1));
-        set("bodies", (game.world.body_count() as f64).into()).map_err(js_err)?;
-        set("awake", world.bodies_awake.into()).map_err(js_err)?;
-        set("asleep", world.bodies_asleep.into()).map_err(js_err)?;
-        set("contacts", (world.contacts as f64 / substeps).into()).map_err(js_err)?;
-        set("physicsMs", self.physics_ms.into()).map_err(js_err)?;
-        set("paused", self.app.paused().into()).map_err(js_err)?;
-        set("renderCpuMs", self.render_cpu_ms.into()).map_err(js_err)?;
-        if let Some(ms) = self.renderer.gpu_ms() {
-            set("gpuMs", ms.into()).map_err(js_err)?;
-        }
+        let pass = self.renderer.stats();
         let (particles, springs) = game.bodies.iter().fold((0usize, 0usize), |(p, s), b| {
             game.world.mesh(b.handle).map_or((p, s), |m| {
                 (p + m.particles.pos.len(), s + m.springs.ends.len())
             })
         });
-        set("particles", (particles as f64).into()).map_err(js_err)?;
-        set("springs", (springs as f64).into()).map_err(js_err)?;
-        set(
-            "particlesSkipped",
-            (world.particles_skipped as f64 / substeps).into(),
-        )
-        .map_err(js_err)?;
-        let pass = self.renderer.stats();
-        set("lightsDrawn", pass.lights_drawn.into()).map_err(js_err)?;
-        set("lightsCulled", pass.lights_skipped.into()).map_err(js_err)?;
-        set("castersDrawn", (pass.volume_draws + pass.map_draws).into()).map_err(js_err)?;
-        set("castersCulled", pass.volumes_culled.into()).map_err(js_err)?;
-        set("mapPasses", pass.map_passes.into()).map_err(js_err)?;
-        set("overlayLines", pass.overlay_lines.into()).map_err(js_err)?;
         let drop_count = game.scene.dropper.as_ref().map_or(0, |d| d.count);
-        set("dropper", (drop_count > 0).into()).map_err(js_err)?;
-        set("dropCount", drop_count.into()).map_err(js_err)?;
-        set("dropped", game.dropped().into()).map_err(js_err)?;
-        set("grabbing", game.grab.is_some().into()).map_err(js_err)?;
-        set("balls", (game.balls.len() as f64).into()).map_err(js_err)?;
-        if let Some(p) = &game.player {
-            let player = js_sys::Object::new();
-            let put =
-                |key: &str, value: JsValue| js_sys::Reflect::set(&player, &key.into(), &value);
-            put("x", p.pos.x.into()).map_err(js_err)?;
-            put("y", p.pos.y.into()).map_err(js_err)?;
-            put("z", p.pos.z.into()).map_err(js_err)?;
-            put("onGround", p.on_ground.into()).map_err(js_err)?;
-            set("player", player.into()).map_err(js_err)?;
-        }
         let eye = game.camera.eye();
-        set(
-            "eye",
-            js_sys::Array::of3(&eye.x.into(), &eye.y.into(), &eye.z.into()).into(),
-        )
-        .map_err(js_err)?;
-        Ok(stats.into())
+        let mut fields: Vec<(&str, JsValue)> = vec![
+            ("frame", (self.rendered_frames as f64).into()),
+            ("steps", (self.app.steps() as f64).into()),
+            ("simTime", self.app.sim_time().into()),
+            ("scene", self.scene_name.clone().into()),
+            ("adapter", self.ctx.adapter_name().into()),
+            ("backend", self.ctx.backend_name().into()),
+            ("width", self.config.width.into()),
+            ("height", self.config.height.into()),
+            ("shadows", self.renderer.shadow_mode().name().into()),
+            ("bodies", (game.world.body_count() as f64).into()),
+            ("awake", world.bodies_awake.into()),
+            ("asleep", world.bodies_asleep.into()),
+            ("contacts", (world.contacts as f64 / substeps).into()),
+            ("physicsMs", self.physics_ms.into()),
+            ("paused", self.app.paused().into()),
+            ("renderCpuMs", self.render_cpu_ms.into()),
+            ("particles", (particles as f64).into()),
+            ("springs", (springs as f64).into()),
+            (
+                "particlesSkipped",
+                (world.particles_skipped as f64 / substeps).into(),
+            ),
+            ("lightsDrawn", pass.lights_drawn.into()),
+            ("lightsCulled", pass.lights_skipped.into()),
+            ("castersDrawn", (pass.volume_draws + pass.map_draws).into()),
+            ("castersCulled", pass.volumes_culled.into()),
+            ("mapPasses", pass.map_passes.into()),
+            ("overlayLines", pass.overlay_lines.into()),
+            ("dropper", (drop_count > 0).into()),
+            ("dropCount", drop_count.into()),
+            ("dropped", game.dropped().into()),
+            ("grabbing", game.grab.is_some().into()),
+            ("balls", (game.balls.len() as f64).into()),
+            (
+                "eye",
+                js_sys::Array::of3(&eye.x.into(), &eye.y.into(), &eye.z.into()).into(),
+            ),
+        ];
+        if let Some(ms) = self.renderer.gpu_ms() {
+            fields.push(("gpuMs", ms.into()));
+        }
+        if let Some(p) = &game.player {
+            let player = object(&[
+                ("x", p.pos.x.into()),
+                ("y", p.pos.y.into()),
+                ("z", p.pos.z.into()),
+                ("onGround", p.on_ground.into()),
+            ])?;
+            fields.push(("player", player));
+        }
+        object(&fields)
     }
+}
+
+/// A plain JS object with these fields.
+fn object(fields: &[(&str, JsValue)]) -> Result<JsValue, JsError> {
+    let out = js_sys::Object::new();
+    for (key, value) in fields {
+        js_sys::Reflect::set(&out, &(*key).into(), value)
+            .map_err(|_| JsError::new("cannot build the stats object"))?;
+    }
+    Ok(out.into())
 }

@@ -3,7 +3,7 @@
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
-/// A vertex of a static mesh. Mirrored by `VertexIn` in `shaders/lit.wgsl`.
+/// A vertex of a static mesh. Mirrored by `VertexIn` in `shaders/common.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq)]
 pub struct GpuVertex {

@@ -371,3 +371,29 @@ fn tonemap_pipeline(
         cache: None,
     })
 }
+
+#[cfg(test)]
+mod layout_tests {
+    use super::*;
+
+    /// Each vertex layout's attributes tile its struct exactly: a field added to the struct
+    /// without its attribute (or the reverse) fails here, not as garbage on screen.
+    #[test]
+    fn vertex_layouts_cover_their_structs() {
+        let end = |attributes: &[wgpu::VertexAttribute]| {
+            attributes
+                .iter()
+                .map(|a| a.offset + a.format.size())
+                .max()
+                .unwrap_or(0)
+        };
+        assert_eq!(std::mem::size_of::<GpuVertex>(), 24);
+        assert_eq!(end(&VERTEX_ATTRIBUTES), 24);
+        assert_eq!(std::mem::size_of::<DeformVertex>(), 48);
+        assert_eq!(end(&DEFORM_ATTRIBUTES), 48);
+        assert_eq!(
+            end(&INSTANCE_ATTRIBUTES) as usize,
+            std::mem::size_of::<GpuInstance>()
+        );
+    }
+}

@@ -10,7 +10,8 @@ use glam::Vec3;
 use std::fmt;
 
 /// One vertex of a volume mesh: a position and the normal of the face it belongs to.
-/// Mirrored by `VolumeVertexIn` in `shaders/shadow_volume.wgsl` (same layout as `GpuVertex`).
+/// Read as `VertexIn` (`shaders/common.wgsl`) by `shaders/shadow_volume.wgsl`: the same layout
+/// as `GpuVertex`.
 pub type VolumeVertex = super::mesh::GpuVertex;
 
 /// How to treat a mesh whose edges are not all shared by exactly two triangles.
