@@ -20,6 +20,8 @@ pub const MAX_HILLS: usize = 256;
 pub const MAX_COORDINATE: f32 = 10_000.0;
 /// Every length (sizes, radii, half extents, the ground's half size), metres.
 pub const MAX_LENGTH: f32 = 1_000.0;
+/// And at least this, metres (a subnormal size would pass "greater than zero").
+pub const MIN_LENGTH: f32 = 0.001;
 /// Every initial speed, m/s.
 pub const MAX_SPEED: f32 = 1_000.0;
 

@@ -193,14 +193,18 @@ impl Validator<'_> {
         }
     }
 
-    /// A size: greater than zero and at most [`limits::MAX_LENGTH`].
+    /// A size: within [`limits::MIN_LENGTH`]..=[`limits::MAX_LENGTH`].
     fn length(&self, field: &str, value: f32) -> Result<(), SceneError> {
         self.positive(field, value)?;
-        match value <= limits::MAX_LENGTH {
+        match (limits::MIN_LENGTH..=limits::MAX_LENGTH).contains(&value) {
             true => Ok(()),
             false => Err(self.fail(
                 field.to_owned(),
-                &format!("must be at most {} m", limits::MAX_LENGTH),
+                &format!(
+                    "must be within {}..={} m",
+                    limits::MIN_LENGTH,
+                    limits::MAX_LENGTH
+                ),
             )),
         }
     }
@@ -616,7 +620,9 @@ mod tests {
     #[test]
     fn huge_and_far_values_are_refused_with_file_and_field() {
         let err = edited("jelly", |j| j["jellies"][0]["size"] = 1e30.into());
-        assert_eq!(err, "edited.json: `jellies[0].size` must be at most 1000 m");
+        assert_eq!(err, "edited.json: `jellies[0].size` must be within 0.001..=1000 m");
+        let err = edited("jelly", |j| j["jellies"][0]["size"] = 2.8e-45.into());
+        assert_eq!(err, "edited.json: `jellies[0].size` must be within 0.001..=1000 m");
         let err = edited("basic", |j| {
             j["spheres"][0]["centre"] = serde_json::json!([0, 1e5, 0])
         });
