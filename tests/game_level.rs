@@ -129,7 +129,11 @@ fn the_game_steps_the_same_in_another_process() {
         .args(["hash", "--scene", "level", "--steps", "240"])
         .output()
         .expect("runs wobble");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let here = wobble::app::scene_hash("level", 240).expect("level");
     assert_eq!(here, String::from_utf8_lossy(&out.stdout).trim());
     assert_ne!(here, wobble::app::scene_hash("level", 239).expect("level"));

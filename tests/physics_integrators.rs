@@ -95,7 +95,11 @@ fn a_run_in_another_process_is_bit_identical() {
         .args(["hash", "--steps", "50"])
         .output()
         .expect("runs wobble");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let other = String::from_utf8_lossy(&out.stdout).trim().to_owned();
     assert_eq!(format!("{:016x}", reference_hash_run(50)), other);
     assert_ne!(reference_hash_run(50), reference_hash_run(49));

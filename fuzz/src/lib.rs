@@ -52,9 +52,13 @@ fn check_scene_error(e: &SceneError) {
     match e {
         SceneError::Parse { line, message, .. } => {
             assert!(*line >= 1 && !message.is_empty(), "no place: {text}");
-            let rust_type = ["f32", "f64", "u32", "usize", "struct "]
+            // serde's closing "expected TYPE"; the message may quote the file's own text.
+            let rust_type = ["f32", "f64", "u8", "u16", "u32", "u64", "usize"]
                 .iter()
-                .any(|t| message.contains(&format!("expected {t}")));
+                .any(|t| message.ends_with(&format!("expected {t}")))
+                || message
+                    .rsplit_once("expected struct ")
+                    .is_some_and(|(_, n)| n.chars().all(|c| c.is_ascii_alphanumeric()));
             assert!(!rust_type, "Rust types: {text}");
         }
         SceneError::Invalid { field, problem, .. } => {

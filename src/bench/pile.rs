@@ -95,6 +95,7 @@ impl Pen {
             (count, first),
             (Vec2::ZERO, inner_half),
             base,
+            &crate::scene::JellyMaterialDesc::default(),
         )?;
         self.cubes.extend(added.iter().map(|d| d.handle));
         Ok(())

@@ -182,6 +182,8 @@ pub struct ExtractedTerrain {
     pub albedo: Vec3,
     /// World-space checker tile size (0 = plain).
     pub checker_tile: f32,
+    /// Specular strength.
+    pub specular: f32,
 }
 
 /// A deforming body (jelly, cloth): its current particle positions and how to draw them.
@@ -205,6 +207,8 @@ pub struct ExtractedDeformable {
     pub crease_cos: f32,
     /// Linear albedo.
     pub albedo: Vec3,
+    /// Specular strength.
+    pub specular: f32,
 }
 
 impl Default for ExtractedFrame {
@@ -308,6 +312,7 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
         },
         albedo: srgb_to_linear(g.color),
         checker_tile: g.tile,
+        specular: scene.materials.ground.specular,
     });
     if out.terrain.is_none() {
         out.instances.push(ExtractedInstance {
@@ -315,7 +320,7 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
             world_from_local: Mat4::from_scale(Vec3::new(g.half_size, 1.0, g.half_size)),
             albedo: srgb_to_linear(g.color),
             checker_tile: g.tile,
-            specular: 0.05,
+            specular: scene.materials.ground.specular,
             casts_shadow: false,
         });
     }
@@ -325,7 +330,7 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
             world_from_local: b.world_from_local(),
             albedo: srgb_to_linear(b.color),
             checker_tile: 0.0,
-            specular: 0.2,
+            specular: scene.materials.boxes.specular,
             casts_shadow: b.casts_shadow,
         });
     }
@@ -352,7 +357,7 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
             ),
             albedo: srgb_to_linear(color),
             checker_tile: 0.0,
-            specular: 0.5,
+            specular: scene.materials.spheres.specular,
             casts_shadow,
         });
     }
@@ -374,7 +379,7 @@ fn extract_player(game: &Game, out: &mut ExtractedFrame) {
         ),
         albedo: srgb_to_linear(p.color()),
         checker_tile: 0.0,
-        specular: 0.3,
+        specular: game.scene.materials.player.specular,
         casts_shadow: true,
     });
     let nose = 0.25 * p.radius;
@@ -387,7 +392,7 @@ fn extract_player(game: &Game, out: &mut ExtractedFrame) {
         ),
         albedo: srgb_to_linear([0.95, 0.75, 0.6]),
         checker_tile: 0.0,
-        specular: 0.3,
+        specular: game.scene.materials.player.specular,
         casts_shadow: true,
     });
 }
@@ -396,6 +401,7 @@ fn extract_player(game: &Game, out: &mut ExtractedFrame) {
 fn extract_deformables(game: &Game, out: &mut ExtractedFrame) {
     out.deformables.clear();
     out.deform_positions.clear();
+    let materials = &game.scene.materials;
     for (key, body) in game.bodies.iter().enumerate() {
         let Ok(mesh) = game.world.mesh(body.handle) else {
             continue;
@@ -418,6 +424,10 @@ fn extract_deformables(game: &Game, out: &mut ExtractedFrame) {
             normals: body.normals.into(),
             crease_cos: body.crease_cos,
             albedo: srgb_to_linear(body.color),
+            specular: match body.two_sided {
+                true => materials.cloth.surface.specular,
+                false => materials.jelly.surface.specular,
+            },
         });
     }
 }
@@ -432,10 +442,10 @@ impl ExtractedDeformable {
             NormalMode::Smooth => NORMALS_SMOOTH,
             NormalMode::Sphere => NORMALS_SPHERE,
         };
-        // Jelly (a closed body) is glossier and gets the jelly shading; cloth is matte.
-        let (specular, shading) = match self.two_sided {
-            true => (0.25, SHADING_SHEET),
-            false => (0.6, SHADING_JELLY),
+        // A closed body (jelly) gets the jelly shading.
+        let shading = match self.two_sided {
+            true => SHADING_SHEET,
+            false => SHADING_JELLY,
         };
         GpuInstance {
             world_from_local: Mat4::IDENTITY.to_cols_array_2d(),
@@ -445,7 +455,7 @@ impl ExtractedDeformable {
                 [0.0, 0.0, 1.0, c.z],
             ],
             albedo: self.albedo.extend(1.0).to_array(),
-            material: [0.0, specular, normals, shading],
+            material: [0.0, self.specular, normals, shading],
         }
     }
 }

@@ -5,21 +5,20 @@ use crate::physics::world::{
     BodyHandle, DeformableDesc, DeformableKind, Material, World, WorldError,
 };
 use crate::physics::{build_cloth, build_soft_body, ClothDesc, SoftBodyDesc, SpringKindParams};
-use crate::scene::{shapes, ClothSheetDesc, JellyDesc, JellyShape, NormalMode, SceneDesc};
+use crate::scene::{
+    shapes, ClothMaterialDesc, ClothSheetDesc, JellyDesc, JellyMaterialDesc, JellyShape,
+    NormalMode, SceneDesc, SurfaceDesc,
+};
 use glam::Vec3;
 use std::sync::Arc;
 
-/// Jelly against anything: a little bounce, good grip.
-const JELLY: Material = Material {
-    restitution: 0.15,
-    friction: 0.6,
-};
-
-/// Cloth: no bounce, clings.
-const CLOTH: Material = Material {
-    restitution: 0.0,
-    friction: 0.8,
-};
+/// A surface's contact material.
+pub fn material(s: &SurfaceDesc) -> Material {
+    Material {
+        restitution: s.restitution,
+        friction: s.friction,
+    }
+}
 
 /// One deforming body: its handle in the world and how to draw it.
 #[derive(Clone, Debug)]
@@ -61,8 +60,18 @@ impl std::fmt::Display for BodyError {
 
 impl std::error::Error for BodyError {}
 
-/// Adds one jelly built the game's way (welded shape, springs from `stiffness`, 2 cm skin).
+/// Adds one jelly built the game's way (welded shape, springs from `stiffness`, 2 cm skin),
+/// with the default jelly material.
 pub fn add_jelly(world: &mut World, desc: &JellyDesc) -> Result<Deformable, WorldError> {
+    add_jelly_with(world, desc, &JellyMaterialDesc::default())
+}
+
+/// [`add_jelly`] with a scene's jelly material.
+pub fn add_jelly_with(
+    world: &mut World,
+    desc: &JellyDesc,
+    m: &JellyMaterialDesc,
+) -> Result<Deformable, WorldError> {
     let shape = match desc.shape {
         JellyShape::Cube => shapes::cube_grid(3),
         JellyShape::Ball => shapes::icosphere(2),
@@ -72,11 +81,11 @@ pub fn add_jelly(world: &mut World, desc: &JellyDesc) -> Result<Deformable, Worl
         &shape.positions,
         &shape.indices,
         &SoftBodyDesc {
-            particle_mass: 0.05,
-            centre_mass: 0.2,
-            surface: SpringKindParams::new(k, 0.5),
-            diagonal: SpringKindParams::new(k, 0.5),
-            volume: SpringKindParams::new(k * 0.5, 0.5),
+            particle_mass: m.particle_mass,
+            centre_mass: m.centre_mass,
+            surface: SpringKindParams::new(k, m.damping),
+            diagonal: SpringKindParams::new(k, m.damping),
+            volume: SpringKindParams::new(k * 0.5, m.damping),
             scale: desc.size * 0.5,
             translation: Vec3::from_array(desc.centre),
             ..SoftBodyDesc::default()
@@ -88,7 +97,7 @@ pub fn add_jelly(world: &mut World, desc: &JellyDesc) -> Result<Deformable, Worl
         .fill(Vec3::from_array(desc.velocity));
     let centre = body.centre.0 as usize;
     let triangles: Arc<[[u32; 3]]> = body.triangles.clone().into();
-    let handle = world.add_deformable(DeformableDesc::soft(body, 0.02, JELLY))?;
+    let handle = world.add_deformable(DeformableDesc::soft(body, m.skin, material(&m.surface)))?;
     Ok(Deformable {
         handle,
         triangles,
@@ -102,7 +111,11 @@ pub fn add_jelly(world: &mut World, desc: &JellyDesc) -> Result<Deformable, Worl
     })
 }
 
-fn cloth(world: &mut World, desc: &ClothSheetDesc) -> Result<Deformable, WorldError> {
+fn cloth(
+    world: &mut World,
+    desc: &ClothSheetDesc,
+    m: &ClothMaterialDesc,
+) -> Result<Deformable, WorldError> {
     let [w, h] = desc.resolution;
     let cloth = build_cloth(&ClothDesc {
         width: w,
@@ -111,11 +124,11 @@ fn cloth(world: &mut World, desc: &ClothSheetDesc) -> Result<Deformable, WorldEr
         origin: Vec3::from_array(desc.origin),
         u_axis: Vec3::from_array(desc.u_axis),
         v_axis: Vec3::from_array(desc.v_axis),
-        particle_mass: 0.01,
+        particle_mass: m.particle_mass,
         // Scaled from the default 200 / 60 / 4 N/m (exactly, at the default).
-        stretch: SpringKindParams::new(desc.stiffness, 0.05),
-        shear: SpringKindParams::new(desc.stiffness / 200.0 * 60.0, 0.05),
-        bend: SpringKindParams::new(desc.stiffness / 200.0 * 4.0, 0.01),
+        stretch: SpringKindParams::new(desc.stiffness, m.stretch_damping),
+        shear: SpringKindParams::new(desc.stiffness / 200.0 * 60.0, m.shear_damping),
+        bend: SpringKindParams::new(desc.stiffness / 200.0 * 4.0, m.bend_damping),
         pinned: desc.pinned.iter().map(|p| (p[0], p[1])).collect(),
         tethers: desc.tethers,
         ..ClothDesc::default()
@@ -133,8 +146,8 @@ fn cloth(world: &mut World, desc: &ClothSheetDesc) -> Result<Deformable, WorldEr
     let handle = world.add_deformable(DeformableDesc {
         mesh: cloth.mesh,
         triangles,
-        thickness: 0.015,
-        material: CLOTH,
+        thickness: m.thickness,
+        material: material(&m.surface),
         kind: DeformableKind::Cloth,
     })?;
     Ok(Deformable {
@@ -155,16 +168,20 @@ fn cloth(world: &mut World, desc: &ClothSheetDesc) -> Result<Deformable, WorldEr
 pub fn add_bodies(world: &mut World, scene: &SceneDesc) -> Result<Vec<Deformable>, BodyError> {
     let mut list = Vec::with_capacity(scene.jellies.len() + scene.cloths.len());
     for (i, j) in scene.jellies.iter().enumerate() {
-        list.push(add_jelly(world, j).map_err(|error| BodyError {
-            body: format!("jellies[{i}]"),
-            error,
-        })?);
+        list.push(
+            add_jelly_with(world, j, &scene.materials.jelly).map_err(|error| BodyError {
+                body: format!("jellies[{i}]"),
+                error,
+            })?,
+        );
     }
     for (i, c) in scene.cloths.iter().enumerate() {
-        list.push(cloth(world, c).map_err(|error| BodyError {
-            body: format!("cloths[{i}]"),
-            error,
-        })?);
+        list.push(
+            cloth(world, c, &scene.materials.cloth).map_err(|error| BodyError {
+                body: format!("cloths[{i}]"),
+                error,
+            })?,
+        );
     }
     Ok(list)
 }
@@ -210,7 +227,7 @@ mod count_tests {
                 )
                 .expect("cloth json")
             };
-            let sheet = cloth(&mut world, &desc).expect("cloth");
+            let sheet = cloth(&mut world, &desc, &ClothMaterialDesc::default()).expect("cloth");
             let c = cloth_counts(resolution[0], resolution[1]);
             assert_eq!(
                 built(&world, &sheet),

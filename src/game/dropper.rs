@@ -3,9 +3,9 @@
 
 use glam::{Quat, Vec2, Vec3};
 
-use super::bodies::{add_jelly, Deformable};
+use super::bodies::{add_jelly_with, Deformable};
 use crate::physics::world::{World, WorldError};
-use crate::scene::{JellyDesc, JellyShape, NormalMode};
+use crate::scene::{JellyDesc, JellyMaterialDesc, JellyShape, NormalMode};
 
 /// Edge of the dropped jelly cube, metres.
 pub const CUBE_SIZE: f32 = 0.5;
@@ -70,9 +70,10 @@ pub fn drop_jellies(
     (count, first): (u32, u32),
     area: (Vec2, f32),
     base: f32,
+    material: &JellyMaterialDesc,
 ) -> Result<(), WorldError> {
     for (k, desc) in (first..).zip(jelly_drops(count, first, area, base)) {
-        let body = add_jelly(world, &desc)?;
+        let body = add_jelly_with(world, &desc, material)?;
         let centre = Vec3::from_array(desc.centre);
         let turn = drop_turn(k);
         for p in &mut world.mesh_mut(body.handle)?.particles.pos {

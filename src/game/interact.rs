@@ -171,6 +171,7 @@ pub fn throw(
     from: Vec3,
     dir: Vec3,
     carry: Vec3,
+    material: Material,
 ) -> Result<(), WorldError> {
     let velocity = dir * THROWN_SPEED + carry;
     if thrown.len() >= MAX_THROWN {
@@ -184,10 +185,7 @@ pub fn throw(
         velocity,
         radius: THROWN_RADIUS,
         mass: THROWN_MASS,
-        material: Material {
-            restitution: 0.4,
-            friction: 0.4,
-        },
+        material,
     })?;
     balls.push(Ball {
         handle,

@@ -1,6 +1,7 @@
 //! The level's static colliders, built from the scene: flat ground or heightfield terrain, boxes
 //! (walls, crates) as triangle meshes, static spheres.
 
+use super::bodies::material;
 use super::BodyError;
 use crate::physics::quadtree::QuadtreeDesc;
 use crate::physics::world::{
@@ -15,7 +16,8 @@ use glam::{Vec2, Vec3};
 const SUBSTEP_HZ: f32 = 480.0;
 
 /// Static surfaces: firm and grippy.
-const GROUND: Material = Material {
+/// A box collider's material when none is given (the default `materials.boxes`).
+const BOX: Material = Material {
     restitution: 0.2,
     friction: 0.7,
 };
@@ -33,7 +35,7 @@ pub fn world_config(scene: &SceneDesc) -> WorldConfig {
     step.dt = scene.world.fixed_dt;
     step.substeps = ((scene.world.fixed_dt * SUBSTEP_HZ).round() as u32).max(1);
     step.environment.gravity = Vec3::from_array(scene.world.gravity);
-    step.environment.air_drag = 0.05;
+    step.environment.air_drag = scene.materials.air_drag;
     WorldConfig {
         step,
         quadtree: QuadtreeDesc {
@@ -48,6 +50,7 @@ pub fn world_config(scene: &SceneDesc) -> WorldConfig {
 /// A world holding the scene's static colliders; returns the terrain samples when it has terrain.
 pub fn build_level(scene: &SceneDesc) -> Result<(World, Option<TerrainGrid>), BodyError> {
     let mut world = World::new(world_config(scene)).map_err(named("world"))?;
+    let ground = material(&scene.materials.ground);
     let terrain = scene
         .ground
         .terrain
@@ -62,7 +65,7 @@ pub fn build_level(scene: &SceneDesc) -> Result<(World, Option<TerrainGrid>), Bo
                     columns: grid.samples,
                     rows: grid.samples,
                     heights: grid.heights.to_vec(),
-                    material: GROUND,
+                    material: ground,
                 })
                 .map_err(named("ground.terrain"))?;
         }
@@ -71,14 +74,17 @@ pub fn build_level(scene: &SceneDesc) -> Result<(World, Option<TerrainGrid>), Bo
                 .add_plane(&PlaneDesc {
                     normal: Vec3::Y,
                     offset: 0.0,
-                    material: GROUND,
+                    material: ground,
                 })
                 .map_err(named("ground"))?;
         }
     }
     for (i, b) in scene.boxes.iter().enumerate() {
         world
-            .add_trimesh(&box_collider(b))
+            .add_trimesh(&TriMeshDesc {
+                material: material(&scene.materials.boxes),
+                ..box_collider(b)
+            })
             .map_err(named(&format!("boxes[{i}]")))?;
     }
     for (i, s) in scene.spheres.iter().enumerate() {
@@ -86,7 +92,7 @@ pub fn build_level(scene: &SceneDesc) -> Result<(World, Option<TerrainGrid>), Bo
             let desc = StaticSphereDesc {
                 centre: Vec3::from_array(s.centre),
                 radius: s.radius,
-                material: GROUND,
+                material: material(&scene.materials.spheres),
             };
             world
                 .add_static_sphere(&desc)
@@ -111,7 +117,7 @@ pub fn box_collider(b: &BoxDesc) -> TriMeshDesc {
         triangles,
         // A point is inside a wall only as deep as its thinnest half: deeper is the other side.
         solid_depth: half.min_element(),
-        material: GROUND,
+        material: BOX,
     }
 }
 

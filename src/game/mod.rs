@@ -72,10 +72,15 @@ impl Game {
         let bodies = bodies::add_bodies(&mut world, &scene)?;
         let balls = balls::add_balls(&mut world, &scene)?;
         let player = match &scene.player {
-            Some(desc) => Some(Player::new(&mut world, desc).map_err(|error| BodyError {
-                body: "player".into(),
-                error,
-            })?),
+            Some(desc) => {
+                let material = bodies::material(&scene.materials.player);
+                let player =
+                    Player::new(&mut world, desc, material).map_err(|error| BodyError {
+                        body: "player".into(),
+                        error,
+                    })?;
+                Some(player)
+            }
             None => None,
         };
         let cam = &scene.camera;
@@ -153,6 +158,7 @@ impl Game {
             from,
             dir,
             carry,
+            bodies::material(&self.scene.materials.thrown),
         );
         if let Err(e) = thrown {
             log::error!("throwing a ball: {e}");
@@ -250,6 +256,7 @@ impl Game {
             (count, self.dropped),
             (centre, d.half_width),
             base,
+            &self.scene.materials.jelly,
         )?;
         self.dropped += count;
         Ok(count)

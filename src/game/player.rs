@@ -33,12 +33,6 @@ const SUPPORT: f32 = 0.4;
 /// jelly's springs would otherwise bob for ever (the jelly's own damping is made for its mass).
 const KNEES: f32 = 4.0;
 
-/// The player's contact material: grippy, no bounce.
-const PLAYER: Material = Material {
-    restitution: 0.0,
-    friction: 0.8,
-};
-
 /// The player's state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Player {
@@ -67,7 +61,11 @@ pub struct Player {
 
 impl Player {
     /// Adds the player's capsule to the world.
-    pub fn new(world: &mut World, desc: &PlayerDesc) -> Result<Self, WorldError> {
+    pub fn new(
+        world: &mut World,
+        desc: &PlayerDesc,
+        material: Material,
+    ) -> Result<Self, WorldError> {
         let half_height = 0.5 * desc.height - desc.radius;
         let pos = Vec3::from_array(desc.spawn) + Vec3::Y * (half_height + desc.radius);
         let handle = world.add_capsule(&CapsuleDesc {
@@ -75,7 +73,7 @@ impl Player {
             velocity: Vec3::ZERO,
             half_height,
             radius: desc.radius,
-            material: PLAYER,
+            material,
         })?;
         Ok(Self {
             handle,

@@ -613,7 +613,7 @@ impl Renderer {
             world_from_local: glam::Mat4::IDENTITY,
             albedo: t.albedo,
             checker_tile: t.checker_tile,
-            specular: 0.05,
+            specular: t.specular,
             casts_shadow: false,
         };
         self.instance_scratch.push(instance.to_gpu());

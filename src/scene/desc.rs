@@ -45,6 +45,10 @@ pub struct SceneDesc {
     /// The player, if the scene can be played.
     #[serde(default)]
     pub player: Option<PlayerDesc>,
+    /// Material and body constants (friction, masses, damping, shine); each defaults to the
+    /// game's own value.
+    #[serde(default)]
+    pub materials: super::MaterialsDesc,
 }
 
 /// A square area over which more of the game's 0.5 m jelly cubes are dropped in layers, on

@@ -74,6 +74,17 @@ pub fn parse_scene_bytes(source_name: &str, bytes: &[u8]) -> Result<SceneDesc, S
     Ok(scene)
 }
 
+/// Rust's type names in serde's messages and what a scene author reads instead.
+const RUST_TYPES: [(&str, &str); 7] = [
+    ("f32", "a number"),
+    ("f64", "a number"),
+    ("u8", "a whole number (0 or more)"),
+    ("u16", "a whole number (0 or more)"),
+    ("u32", "a whole number (0 or more)"),
+    ("u64", "a whole number (0 or more)"),
+    ("usize", "a whole number (0 or more)"),
+];
+
 /// serde's message without Rust's type names: "expected f32" reads "expected a number".
 fn readable(e: &serde_json::Error) -> String {
     let text = e.to_string();
@@ -82,18 +93,18 @@ fn readable(e: &serde_json::Error) -> String {
         Some(at) if e.line() > 0 => &text[..at],
         _ => &text,
     };
-    let mut text = text
-        .replace("expected f32", "expected a number")
-        .replace("expected f64", "expected a number");
-    for whole in ["u8", "u16", "u32", "u64", "usize"] {
-        text = text.replace(
-            &format!("expected {whole}"),
-            "expected a whole number (0 or more)",
-        );
+    // Only serde's own closing "expected TYPE" is rewritten: the message also quotes what the
+    // file said (a field named `expected f32` stays as written).
+    for (rust, plain) in RUST_TYPES {
+        if let Some(head) = text.strip_suffix(&format!("expected {rust}")) {
+            return format!("{head}expected {plain}");
+        }
     }
-    match text.find("expected struct ") {
-        Some(at) => format!("{}expected an object", &text[..at]),
-        None => text,
+    match text.rsplit_once("expected struct ") {
+        Some((head, name)) if name.chars().all(|c| c.is_ascii_alphanumeric()) => {
+            format!("{head}expected an object")
+        }
+        _ => text.to_owned(),
     }
 }
 
@@ -255,6 +266,52 @@ impl Validator<'_> {
         Ok(())
     }
 
+    fn surface(&self, field: &str, s: &crate::scene::SurfaceDesc) -> Result<(), SceneError> {
+        self.within(&format!("{field}.restitution"), s.restitution, 0.0..=1.0)?;
+        self.within(&format!("{field}.friction"), s.friction, 0.0..=10.0)?;
+        self.within(&format!("{field}.specular"), s.specular, 0.0..=1.0)
+    }
+
+    /// The tuning table.
+    fn materials(&self) -> Result<(), SceneError> {
+        let m = &self.scene.materials;
+        for (name, s) in [
+            ("ground", &m.ground),
+            ("boxes", &m.boxes),
+            ("spheres", &m.spheres),
+            ("thrown", &m.thrown),
+            ("player", &m.player),
+            ("jelly.surface", &m.jelly.surface),
+            ("cloth.surface", &m.cloth.surface),
+        ] {
+            self.surface(&format!("materials.{name}"), s)?;
+        }
+        let j = &m.jelly;
+        self.within(
+            "materials.jelly.particle_mass",
+            j.particle_mass,
+            1e-4..=100.0,
+        )?;
+        self.within("materials.jelly.centre_mass", j.centre_mass, 1e-4..=100.0)?;
+        self.within("materials.jelly.damping", j.damping, 0.0..=1e3)?;
+        self.within("materials.jelly.skin", j.skin, 0.001..=0.5)?;
+        let c = &m.cloth;
+        self.within(
+            "materials.cloth.particle_mass",
+            c.particle_mass,
+            1e-4..=100.0,
+        )?;
+        self.within(
+            "materials.cloth.stretch_damping",
+            c.stretch_damping,
+            0.0..=1e3,
+        )?;
+        self.within("materials.cloth.shear_damping", c.shear_damping, 0.0..=1e3)?;
+        self.within("materials.cloth.bend_damping", c.bend_damping, 0.0..=1e3)?;
+        self.within("materials.cloth.thickness", c.thickness, 0.001..=0.5)?;
+        self.within("materials.air_drag", m.air_drag, 0.0..=10.0)
+    }
+
     /// Bodies, particles and springs in all, before anything is built.
     fn totals(&self) -> Result<(), SceneError> {
         let s = self.scene;
@@ -407,6 +464,7 @@ impl Validator<'_> {
             self.velocity(&format!("jellies[{i}].velocity"), &j.velocity)?;
         }
         self.jellies_apart()?;
+        self.materials()?;
         for (i, c) in s.cloths.iter().enumerate() {
             self.position(&format!("cloths[{i}].origin"), &c.origin)?;
             self.nonzero_direction(&format!("cloths[{i}].u_axis"), &c.u_axis)?;
@@ -620,9 +678,15 @@ mod tests {
     #[test]
     fn huge_and_far_values_are_refused_with_file_and_field() {
         let err = edited("jelly", |j| j["jellies"][0]["size"] = 1e30.into());
-        assert_eq!(err, "edited.json: `jellies[0].size` must be within 0.001..=1000 m");
+        assert_eq!(
+            err,
+            "edited.json: `jellies[0].size` must be within 0.001..=1000 m"
+        );
         let err = edited("jelly", |j| j["jellies"][0]["size"] = 2.8e-45.into());
-        assert_eq!(err, "edited.json: `jellies[0].size` must be within 0.001..=1000 m");
+        assert_eq!(
+            err,
+            "edited.json: `jellies[0].size` must be within 0.001..=1000 m"
+        );
         let err = edited("basic", |j| {
             j["spheres"][0]["centre"] = serde_json::json!([0, 1e5, 0])
         });

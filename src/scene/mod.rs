@@ -5,6 +5,7 @@ mod desc;
 mod error;
 pub mod limits;
 mod load;
+mod materials;
 mod play;
 pub mod shapes;
 mod terrain;
@@ -17,5 +18,6 @@ pub use desc::{
 };
 pub use error::SceneError;
 pub use load::{load_scene, parse_scene, parse_scene_bytes};
+pub use materials::{ClothMaterialDesc, JellyMaterialDesc, MaterialsDesc, SurfaceDesc};
 pub use play::{CameraMode, PlayerDesc, SpringDesc};
 pub use terrain::{hill_height, terrain_grid, TerrainGrid};
