@@ -1,6 +1,8 @@
 //! The game's level on the collision world: bodies rest on the terrain, stay out of the walls,
 //! settle to sleep, and the whole game steps deterministically.
 
+mod common;
+
 use glam::{Vec2, Vec3};
 use wobble::game::Game;
 use wobble::physics::world::{Heightfield, HeightfieldDesc, Material};
@@ -125,17 +127,9 @@ fn the_thrown_ball_stays_inside_the_courtyard() {
 /// The level in another process gives the same state bits (the page's test compares wasm).
 #[test]
 fn the_game_steps_the_same_in_another_process() {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_wobble"))
-        .args(["hash", "--scene", "level", "--steps", "240"])
-        .output()
-        .expect("runs wobble");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let other = common::wobble_output(&["hash", "--scene", "level", "--steps", "240"]);
     let here = wobble::app::scene_hash("level", 240).expect("level");
-    assert_eq!(here, String::from_utf8_lossy(&out.stdout).trim());
+    assert_eq!(here, other);
     assert_ne!(here, wobble::app::scene_hash("level", 239).expect("level"));
 }
 

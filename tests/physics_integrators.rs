@@ -1,5 +1,7 @@
 //! Every integrator: rest stays rest, runs are bit-identical, and the damped spring converges.
 
+mod common;
+
 use glam::Vec3;
 use wobble::physics::{
     build_cloth, build_soft_body, reference_hash_run, state_hash, ClothDesc, Environment,
@@ -91,16 +93,7 @@ fn run_scene(integrator: Integrator) -> u64 {
 /// same bits: only the inputs decide the result. (The page's test compares with wasm too.)
 #[test]
 fn a_run_in_another_process_is_bit_identical() {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_wobble"))
-        .args(["hash", "--steps", "50"])
-        .output()
-        .expect("runs wobble");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let other = String::from_utf8_lossy(&out.stdout).trim().to_owned();
+    let other = common::wobble_output(&["hash", "--steps", "50"]);
     assert_eq!(format!("{:016x}", reference_hash_run(50)), other);
     assert_ne!(reference_hash_run(50), reference_hash_run(49));
     // Different integrators really do different things.

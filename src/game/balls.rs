@@ -30,7 +30,7 @@ pub fn add_balls(world: &mut World, scene: &SceneDesc) -> Result<Vec<Ball>, Body
             mass: s.mass,
             material: Material {
                 restitution: s.restitution,
-                friction: scene.materials.spheres.friction,
+                friction: scene.materials.balls.friction,
             },
         };
         let handle = world.add_sphere(&desc).map_err(|error| BodyError {

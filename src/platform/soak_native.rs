@@ -35,6 +35,13 @@ fn soak_one(scene: &str, seconds: f64) -> Result<Row, String> {
 
 /// Soaks `scenes` for `seconds` each; prints the table and fails if any scene failed a check.
 pub fn run(scenes: &[String], seconds: f64) -> Result<(), String> {
+    if !(seconds.is_finite() && seconds > 0.0 && seconds <= 86_400.0) {
+        return Err(format!("soak: --seconds {seconds} must be in (0, 86400]"));
+    }
+    // Every scene must load before an hour is spent on the first.
+    for scene in scenes {
+        crate::scene::load_scene(scene).map_err(|e| format!("soak: {e}"))?;
+    }
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut rows: Vec<Option<Result<Row, String>>> = (0..scenes.len()).map(|_| None).collect();
     std::thread::scope(|scope| {

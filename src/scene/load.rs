@@ -13,10 +13,15 @@ pub fn load_scene(name_or_path: &str) -> Result<SceneDesc, SceneError> {
             source_name: name_or_path.to_owned(),
             message: e.to_string(),
         };
-        // Refused by its size before it is read.
-        let bytes = std::fs::metadata(name_or_path).map_err(io)?.len();
-        check_size(name_or_path, usize::try_from(bytes).unwrap_or(usize::MAX))?;
-        let bytes = std::fs::read(name_or_path).map_err(io)?;
+        // Read at most one byte past the limit, so a pipe or /dev/zero is refused, not read.
+        let mut bytes = Vec::new();
+        let file = std::fs::File::open(name_or_path).map_err(io)?;
+        std::io::Read::read_to_end(
+            &mut std::io::Read::take(file, limits::MAX_SCENE_BYTES as u64 + 1),
+            &mut bytes,
+        )
+        .map_err(io)?;
+        check_size(name_or_path, bytes.len())?;
         return parse_scene_bytes(name_or_path, &bytes);
     }
     Err(SceneError::Unknown {
@@ -35,7 +40,7 @@ fn check_size(source_name: &str, bytes: usize) -> Result<(), SceneError> {
             source_name: source_name.to_owned(),
             field: "(the file)".into(),
             problem: format!(
-                "is {bytes} bytes; scene files are limited to {} bytes",
+                "is larger than the {} bytes scene files are limited to",
                 limits::MAX_SCENE_BYTES
             ),
         }),
@@ -279,6 +284,7 @@ impl Validator<'_> {
             ("ground", &m.ground),
             ("boxes", &m.boxes),
             ("spheres", &m.spheres),
+            ("balls", &m.balls),
             ("thrown", &m.thrown),
             ("player", &m.player),
             ("jelly.surface", &m.jelly.surface),
@@ -740,9 +746,16 @@ mod tests {
         big.resize(limits::MAX_SCENE_BYTES + 1, b' ');
         let err = parse_scene_bytes("big.json", &big).unwrap_err().to_string();
         assert!(
-            err.starts_with("big.json: `(the file)` is 1048577 bytes"),
+            err.starts_with("big.json: `(the file)` is larger than the 1048576 bytes"),
             "{err}"
         );
+        let path = std::env::temp_dir().join(format!("wobble-big-{}.json", std::process::id()));
+        std::fs::write(&path, &big).expect("write");
+        let err = load_scene(&path.display().to_string())
+            .unwrap_err()
+            .to_string();
+        let _ = std::fs::remove_file(&path);
+        assert!(err.contains("is larger than the 1048576 bytes"), "{err}");
     }
 
     #[test]

@@ -100,8 +100,11 @@ pub struct MaterialsDesc {
     pub ground: SurfaceDesc,
     /// Static boxes.
     pub boxes: SurfaceDesc,
-    /// Spheres, static or dynamic (a dynamic ball's restitution is its own field).
+    /// Static spheres (and how every sphere shines).
     pub spheres: SurfaceDesc,
+    /// Spheres with a velocity: their friction (their restitution is the sphere's own field;
+    /// they shine like `spheres`).
+    pub balls: SurfaceDesc,
     /// Balls the player throws.
     pub thrown: SurfaceDesc,
     /// The player's capsule.
@@ -119,7 +122,8 @@ impl Default for MaterialsDesc {
         Self {
             ground: SurfaceDesc::new(0.2, 0.7, 0.05),
             boxes: SurfaceDesc::new(0.2, 0.7, 0.2),
-            spheres: SurfaceDesc::new(0.2, 0.4, 0.5),
+            spheres: SurfaceDesc::new(0.2, 0.7, 0.5),
+            balls: SurfaceDesc::new(0.2, 0.4, 0.5),
             thrown: SurfaceDesc::new(0.4, 0.4, 0.5),
             player: SurfaceDesc::new(0.0, 0.8, 0.3),
             jelly: JellyMaterialDesc::default(),

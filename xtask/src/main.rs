@@ -33,7 +33,11 @@ const USAGE: &str = "usage: cargo xtask <command>
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let flag = |name: &str| args.iter().any(|a| a == name);
+    let checked = args
+        .first()
+        .map_or(Ok(()), |command| check_flags(command, &args[1..]));
     let result = match (args.first().map(String::as_str), listen_address(&args)) {
+        _ if checked.is_err() => checked,
         (_, Err(e)) => Err(e),
         (Some("play"), Ok((host, port))) => play(host, port, flag("--no-build")),
         (Some("serve"), Ok((host, port))) => serve::serve_forever(&repo_root(), host, port),
@@ -116,6 +120,46 @@ fn peers(sizes: &str) -> Result<(), String> {
     command::run(&mut node)
 }
 
+/// Each command's flags that take a value, then its switches.
+const COMMAND_FLAGS: &[(&str, &[&str], &[&str])] = &[
+    ("play", &["--port", "--host"], &["--no-build"]),
+    ("serve", &["--port", "--host"], &[]),
+    ("test", &[], &["--update-references"]),
+    ("lab", &[], &["--quick"]),
+    ("bench", &[], &["--springs-only"]),
+    ("peers", &["--sizes"], &[]),
+    ("fuzz", &["--minutes", "--target"], &[]),
+    ("soak", &["--seconds"], &[]),
+];
+
+/// An unknown, repeated or valueless flag is an error (a typo must not start a server).
+fn check_flags(command: &str, args: &[String]) -> Result<(), String> {
+    let Some((_, valued, switches)) = COMMAND_FLAGS.iter().find(|(c, _, _)| *c == command) else {
+        return Ok(()); // help and unknown commands are answered below
+    };
+    let mut seen: Vec<&str> = Vec::new();
+    let mut rest = args.iter();
+    while let Some(arg) = rest.next() {
+        if seen.contains(&arg.as_str()) {
+            return Err(format!("{command}: {arg} is given twice"));
+        }
+        seen.push(arg);
+        if valued.contains(&arg.as_str()) {
+            match rest.next() {
+                Some(v) if !v.starts_with("--") => {}
+                _ => return Err(format!("{command}: {arg} needs a value")),
+            }
+        } else if !switches.contains(&arg.as_str()) {
+            let known: Vec<&str> = valued.iter().chain(switches.iter()).copied().collect();
+            return Err(format!(
+                "{command}: unknown argument `{arg}` (its flags: {})\n{USAGE}",
+                known.join(" ")
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// `--host` (default 127.0.0.1) and `--port` (default 8000).
 fn listen_address(args: &[String]) -> Result<(IpAddr, u16), String> {
     let host = match option_value(args, "--host").map(str::parse::<IpAddr>) {
@@ -194,4 +238,39 @@ fn lab(quick: bool) -> Result<(), String> {
         cmd.arg("--quick");
     }
     command::run(&mut cmd)
+}
+
+#[cfg(test)]
+mod flag_tests {
+    use super::check_flags;
+
+    fn check(command: &str, args: &[&str]) -> Result<(), String> {
+        let args: Vec<String> = args.iter().map(|a| a.to_string()).collect();
+        check_flags(command, &args)
+    }
+
+    #[test]
+    fn typos_and_missing_values_do_not_start_a_server() {
+        assert!(check("serve", &["--port", "9000", "--host", "0.0.0.0"]).is_ok());
+        assert!(check("play", &["--no-build"]).is_ok());
+        for (command, args, expected) in [
+            ("serve", &["--bogus"][..], "unknown argument `--bogus`"),
+            ("serve", &["--help"][..], "unknown argument `--help`"),
+            ("serve", &["--port"][..], "--port needs a value"),
+            (
+                "serve",
+                &["--host", "--port", "1"][..],
+                "--host needs a value",
+            ),
+            (
+                "serve",
+                &["--port", "1", "--port", "2"][..],
+                "--port is given twice",
+            ),
+            ("play", &["--no-build", "--bogus"][..], "unknown argument"),
+        ] {
+            let err = check(command, args).expect_err(expected);
+            assert!(err.contains(expected), "{err}");
+        }
+    }
 }

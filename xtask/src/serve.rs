@@ -39,6 +39,9 @@ fn allowed(parts: &[&str]) -> bool {
     let hidden = parts.iter().any(|p| p.is_empty() || p.starts_with('.'));
     let public = match parts {
         ["index.html"] => true,
+        // The tests, npm's files and every package but the bench's ammo.js stay private.
+        ["web", "tests", ..] | ["web", "package.json" | "package-lock.json"] => false,
+        ["web", "node_modules", package, ..] => *package == "ammojs-typed",
         [folder, _, ..] => SERVED_FOLDERS.contains(folder),
         _ => false,
     };

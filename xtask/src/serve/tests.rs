@@ -38,6 +38,10 @@ fn tree() -> Tree {
         (".git/state.json", "[core]"),
         ("target/release/wobble", "ELF"),
         ("README.md", "# readme"),
+        ("web/tests/page.test.mjs", "test"),
+        ("web/package.json", "{}"),
+        ("web/node_modules/binaryen/index.js", "big"),
+        ("web/node_modules/ammojs-typed/ammo/ammo.wasm.js", "ammo"),
         ("Cargo.toml", "[package]"),
     ] {
         write(&root, path, text);
@@ -93,6 +97,11 @@ fn serves_the_page_with_its_types_and_nothing_else() {
         ("/examples/embed/", "text/html", "<html>embed</html>"),
         ("/web/%6dain.js", "text/javascript", "export {}"),
         ("/assets/main.js", "text/javascript", "export {}"),
+        (
+            "/web/node_modules/ammojs-typed/ammo/ammo.wasm.js",
+            "text/javascript",
+            "ammo",
+        ),
     ] {
         let (status, head, got) = get(port, "GET", target);
         assert_eq!(status, 200, "{target}");
@@ -110,6 +119,9 @@ fn serves_the_page_with_its_types_and_nothing_else() {
         "/README.md",
         "/Cargo.toml",
         "/web/.secret.js",
+        "/web/tests/page.test.mjs",
+        "/web/package.json",
+        "/web/node_modules/binaryen/index.js",
         "/web/",
         "/web",
         "/pkg/",
