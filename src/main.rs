@@ -5,5 +5,12 @@
 static ALLOCATOR: wobble::platform::live_bytes::LiveBytes = wobble::platform::live_bytes::LiveBytes;
 
 fn main() {
+    // Like other command-line tools: output into a closed pipe (`wobble hash | head`) ends the
+    // process quietly; Rust ignores SIGPIPE, and println! would panic on the write error.
+    #[cfg(unix)]
+    // SAFETY: restores one signal's default disposition before any other thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     std::process::exit(wobble::platform::run_cli());
 }

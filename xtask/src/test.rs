@@ -83,7 +83,15 @@ fn run_streaming(mut cmd: Command, mut on_line: impl FnMut(&str)) -> Result<(), 
 
 fn cargo_tests(counts: &mut Counts, update_references: bool) -> Result<(), String> {
     let mut cmd = command::cargo();
-    cmd.args(["test", "--release", "--workspace", "--color", "never"]);
+    // Every test binary runs even after one fails, so one run shows every failure.
+    cmd.args([
+        "test",
+        "--release",
+        "--workspace",
+        "--no-fail-fast",
+        "--color",
+        "never",
+    ]);
     if update_references {
         cmd.env("WOBBLE_UPDATE_REFERENCES", "1");
     }
