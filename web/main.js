@@ -1,6 +1,8 @@
-// Embedding API: `mount(canvas, { scene, steps, shadows, msaa })` starts Wobble in any canvas and returns a
-// small read-only handle. Every argument is checked (web/checks.js): a bad one throws, naming it. The canvas follows its CSS size times devicePixelRatio.
-import init, { builtinScenes, physicsHash, replayHash, sceneHash, startWobble } from '../pkg/wobble.js';
+// Embedding API: `mount(canvas, options)` starts Wobble in any canvas and returns a small
+// read-only handle; `destroy()` takes it all down again. Every argument is checked
+// (web/checks.js): a bad one throws, naming it. The canvas follows its CSS size times
+// devicePixelRatio. `<wobble-demo>` (web/wobble-demo.js) is the element built on it.
+import init, { builtinScenes, createGpu, physicsHash, replayHash, sceneHash, startWobble } from '../pkg/wobble.js';
 import { boolean, knownKeys, oneOf, settingValue, text, wholeNumber } from './checks.js';
 
 /** Most steps a hash call may run (about 5 minutes of the level at 120 Hz). */
@@ -11,18 +13,89 @@ const MAX_STEP_LIMIT = 2 ** 31 - 1;
 const NO_WEBGPU = 'Wobble needs WebGPU, and this browser does not offer it.\n' +
   'Try a current Chrome, Edge or Firefox, or enable WebGPU in the browser settings.';
 
+const MOUNT_OPTIONS = ['scene', 'steps', 'shadows', 'msaa', 'keys', 'paused', 'pauseWhenHidden',
+  'onProgress', 'onFrame', 'onError'];
+
 /** Shows a full-page message instead of a blank canvas. */
 export function showMessage(element, text) {
   element.textContent = text;
   element.hidden = false;
 }
 
+let wasmLoad = null;
+const progressListeners = new Set();
+
+/** Loads and compiles the wasm once per page (streaming: the server sends application/wasm);
+ *  `onProgress({ what: 'wasm', loaded, total })` hears its bytes arrive (`total` is 0 when the
+ *  server sends no length). Later callers get the same module at once. */
+export function loadWobble(onProgress) {
+  if (!wasmLoad) {
+    if (onProgress) progressListeners.add(onProgress);
+    const url = new URL('../pkg/wobble_bg.wasm', import.meta.url);
+    wasmLoad = fetch(url).then((response) => {
+      if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
+      const total = Number(response.headers.get('content-length') ?? 0);
+      const report = (loaded) => {
+        for (const listener of progressListeners) listener({ what: 'wasm', loaded, total });
+      };
+      return init({ module_or_path: countingResponse(response, report) });
+    }).finally(() => progressListeners.clear());
+    // A failed load may be retried (a flaky network), not cached.
+    wasmLoad.catch(() => { wasmLoad = null; });
+  } else if (onProgress) {
+    // Still loading: hear the rest; loaded: one event saying so.
+    progressListeners.add(onProgress);
+    wasmLoad.then(() => { progressListeners.delete(onProgress); onProgress({ what: 'wasm', loaded: 1, total: 1 }); }, () => {});
+  }
+  return wasmLoad;
+}
+
+/** The same response, its body counted as it streams (`report(bytesSoFar)`). */
+function countingResponse(response, report) {
+  if (!response.body) return response;
+  let loaded = 0;
+  const counter = new TransformStream({
+    transform(chunk, controller) {
+      loaded += chunk.byteLength;
+      report(loaded);
+      controller.enqueue(chunk);
+    },
+  });
+  return new Response(response.body.pipeThrough(counter), {
+    status: response.status, statusText: response.statusText, headers: response.headers,
+  });
+}
+
+/** A scene option's name and JSON text: built-in names have no text; anything with a `/` or
+ *  ending in `.json` is a URL, fetched (relative to the page). */
+async function resolveScene(what, scene, scenes, onProgress) {
+  text(what, scene);
+  if (!scene.includes('/') && !scene.endsWith('.json')) {
+    oneOf(what, scene, scenes);
+    return { name: scene, text: undefined };
+  }
+  const response = await fetch(scene);
+  if (!response.ok) throw new Error(`${scene}: HTTP ${response.status}`);
+  const total = Number(response.headers.get('content-length') ?? 0);
+  const body = await countingResponse(response, (loaded) => onProgress?.({ what: 'scene', loaded, total })).text();
+  return { name: scene, text: body };
+}
+
 /** Starts Wobble in `canvas`; rejects with a readable message when it cannot (no WebGPU, a bad
- *  option: nothing starts then). */
+ *  option or scene: nothing starts then).
+ *  Options: `scene` (built-in name or scene JSON URL), `steps` (stop after N fixed steps),
+ *  `shadows` ('volumes'|'maps'), `msaa` (1|4), `keys` ('focus': only while the canvas has the
+ *  focus, the default; 'page': anywhere on the page), `paused` (start paused),
+ *  `pauseWhenHidden` (default true: no stepping or drawing while the canvas is offscreen or
+ *  the tab hidden), callbacks `onProgress({ what, loaded, total })`, `onFrame()` (every
+ *  drawn frame), `onError(message)` (a panic or a failed device). */
 export async function mount(canvas, options = {}) {
   const loadMs = performance.now();
-  knownKeys('mount options', options, ['scene', 'steps', 'shadows', 'msaa']);
-  const { scene = 'basic', steps, shadows = 'volumes', msaa = 4 } = options;
+  knownKeys('mount options', options, MOUNT_OPTIONS);
+  const {
+    scene = 'basic', steps, shadows = 'volumes', msaa = 4, keys = 'focus', paused = false,
+    pauseWhenHidden = true, onProgress, onFrame, onError,
+  } = options;
   if (!(canvas instanceof HTMLCanvasElement)) {
     throw new TypeError(`mount: the first argument must be a <canvas>, got ${String(canvas)}`);
   }
@@ -30,17 +103,34 @@ export async function mount(canvas, options = {}) {
   if (steps !== undefined) wholeNumber('mount: steps', steps, 0, MAX_STEP_LIMIT);
   oneOf('mount: shadows', shadows, ['volumes', 'maps']);
   oneOf('mount: msaa', msaa, [1, 4]);
+  oneOf('mount: keys', keys, ['focus', 'page']);
+  boolean('mount: paused', paused);
+  boolean('mount: pauseWhenHidden', pauseWhenHidden);
+  for (const [name, f] of [['onProgress', onProgress], ['onFrame', onFrame], ['onError', onError]]) {
+    if (f !== undefined && typeof f !== 'function') {
+      throw new TypeError(`mount: ${name} must be a function, got ${String(f)}`);
+    }
+  }
   if (!navigator.gpu) throw new Error(NO_WEBGPU);
-  const wasm = await init();
+  const wasm = await loadWobble(onProgress);
   const scenes = builtinScenes();
-  oneOf('mount: scene', scene, scenes);
+  const first = await resolveScene('mount: scene', scene, scenes, onProgress);
   sizeCanvas(canvas, canvas.clientWidth, canvas.clientHeight, window.devicePixelRatio);
-  const app = await startWobble(canvas, scene, steps, msaa);
+  const app = startWobble(await createGpu(canvas, msaa), first.name, first.text, steps);
   app.setShadowMode(shadows);
+  if (paused) app.setPaused(true);
   let firstFrameMs = null;
-  let running = true;
+  let destroyed = false;
+  let failed = null;
+  let recovering = false;
+  let deviceRecoveries = 0;
+  let frameRequest = null;
+  let onscreen = true;
+  // Every listener goes with this signal, so destroy() removes them all.
+  const listening = new AbortController();
+  const { signal } = listening;
 
-  new ResizeObserver((entries) => {
+  const resizer = new ResizeObserver((entries) => {
     const entry = entries[entries.length - 1];
     const box = entry.devicePixelContentBoxSize?.[0];
     const { width, height } = entry.contentRect;
@@ -55,24 +145,81 @@ export async function mount(canvas, options = {}) {
       sizeCanvas(canvas, width, height, dpr);
     }
     app.resize(canvas.width, canvas.height);
-  }).observe(canvas);
+  });
+  resizer.observe(canvas);
 
-  const controls = attachControls(canvas, app);
+  const controls = attachControls(canvas, app, keys === 'page' ? window : canvas, signal);
 
+  const fail = (error) => {
+    if (failed) return;
+    // After a panic the module traps: the panic hook left the message on globalThis.
+    failed = String(globalThis.__wobblePanic ?? error?.message ?? error);
+    stopLoop();
+    onError?.(failed);
+  };
+  const recoverDevice = () => {
+    recovering = true;
+    createGpu(canvas, msaa).then((gpu) => {
+      recovering = false;
+      if (destroyed) { gpu.free(); return; }
+      app.replaceGpu(gpu);
+      deviceRecoveries += 1;
+    }, fail);
+  };
   let lastTick = null;
   const tick = (now) => {
-    if (!running) return;
-    controls.pollGamepad(lastTick === null ? 0 : Math.min(0.1, (now - lastTick) / 1000));
-    lastTick = now;
-    app.frame(now);
-    if (firstFrameMs === null) firstFrameMs = performance.now();
-    requestAnimationFrame(tick);
+    frameRequest = null;
+    if (destroyed || failed) return;
+    try {
+      controls.pollGamepad(lastTick === null ? 0 : Math.min(0.1, (now - lastTick) / 1000));
+      lastTick = now;
+      if (app.deviceLost()) {
+        if (!recovering) recoverDevice();
+      } else {
+        app.frame(now);
+        if (firstFrameMs === null && app.stats().frame > 0) firstFrameMs = performance.now();
+        onFrame?.();
+      }
+    } catch (error) {
+      fail(error);
+      return;
+    }
+    frameRequest = requestAnimationFrame(tick);
   };
-  requestAnimationFrame(tick);
+  const stopLoop = () => {
+    if (frameRequest !== null) cancelAnimationFrame(frameRequest);
+    frameRequest = null;
+  };
+  const visible = () => onscreen && document.visibilityState !== 'hidden';
+  const running = () => !destroyed && !failed && (!pauseWhenHidden || visible());
+  const startLoop = () => {
+    if (frameRequest !== null || !running()) return;
+    // Time spent hidden is not simulated: the next frame steps nothing.
+    app.restartClock();
+    lastTick = null;
+    frameRequest = requestAnimationFrame(tick);
+  };
+  const showOrHide = () => { if (running()) startLoop(); else stopLoop(); };
+  const sight = new IntersectionObserver((entries) => {
+    onscreen = entries[entries.length - 1].isIntersecting;
+    showOrHide();
+  });
+  sight.observe(canvas);
+  document.addEventListener('visibilitychange', showOrHide, { signal });
+  startLoop();
 
+  const live = (name) => {
+    if (destroyed) throw new Error(`${name}: this Wobble was destroyed`);
+    if (failed) throw new Error(`${name}: this Wobble stopped after an error: ${failed}`);
+    return app;
+  };
   return Object.freeze({
-    /** Frame number, simulated time, adapter and backend names, timings. */
-    stats: () => ({ ...app.stats(), loadMs, firstFrameMs, wasmBytes: wasm.memory.buffer.byteLength }),
+    /** Frame number, simulated time, adapter and backend names, timings; `running` says
+     *  whether it steps and draws now (false offscreen, in a hidden tab, destroyed or failed). */
+    stats: () => ({
+      ...live('stats').stats(), loadMs, firstFrameMs, wasmBytes: wasm.memory.buffer.byteLength,
+      running: frameRequest !== null, visible: visible(), deviceRecoveries,
+    }),
     /** Hash of the physics state after `steps` steps of the determinism scenario. */
     physicsHash: (steps) => physicsHash(wholeNumber('physicsHash: steps', steps, 0, MAX_HASH_STEPS)),
     /** Hash of a built-in scene's game state (collision world included) after `steps` steps. */
@@ -81,9 +228,15 @@ export async function mount(canvas, options = {}) {
       wholeNumber('sceneHash: steps', steps, 0, MAX_HASH_STEPS),
     ),
     /** The running game's state hash: equal before and after anything that changes nothing. */
-    stateHash: () => app.stateHash(),
+    stateHash: () => live('stateHash').stateHash(),
     /** Shadows: 'volumes' (stencil shadow volumes) or 'maps' (shadow maps). */
-    setShadowMode: (mode) => app.setShadowMode(oneOf('setShadowMode: mode', mode, ['volumes', 'maps'])),
+    setShadowMode: (mode) => live('setShadowMode').setShadowMode(oneOf('setShadowMode: mode', mode, ['volumes', 'maps'])),
+    /** Switches to another scene (built-in name or scene JSON URL); on an error the running
+     *  scene stays and the promise rejects with the message. */
+    setScene: async (name) => {
+      const next = await resolveScene('setScene: name', name, scenes, onProgress);
+      live('setScene').setScene(next.name, next.text);
+    },
     /** Plays the replay file at `url` headless in its scene; resolves to the game's state hash,
      *  equal to `wobble replay --input FILE` natively. */
     replay: async (url) => {
@@ -94,23 +247,44 @@ export async function mount(canvas, options = {}) {
     },
     /** Drops the scene's next batch of jelly cubes (scenes with a dropper, e.g. `pile`);
      *  returns how many were added. */
-    dropJellies: () => app.dropJellies(),
+    dropJellies: () => live('dropJellies').dropJellies(),
     /** Throws a ball where the camera looks (F). */
-    throwBall: () => app.throwBall(),
+    throwBall: () => live('throwBall').throwBall(),
     /** Starts the scene again (R); the panel's settings carry over. */
-    reset: () => app.reset(),
+    reset: () => live('reset').reset(),
     /** Every panel setting: `[{ key, value, type: 'number'|'choice'|'toggle', min, max, step,
      *  options }]`. */
-    params: () => JSON.parse(app.params()),
+    params: () => JSON.parse(live('params').params()),
     /** Sets one setting by key (e.g. `substeps`, `jelly.volume.stiffness`, `overlay.springs`);
      *  throws a readable error for a bad key or value. */
-    setParam: (key, value) => app.setParam(text('setParam: key', key), settingValue(`setParam: ${key}`, value)),
+    setParam: (key, value) => live('setParam').setParam(text('setParam: key', key), settingValue(`setParam: ${key}`, value)),
     /** Pauses (true) or resumes the simulation (P); frames keep drawing. */
-    setPaused: (paused) => app.setPaused(boolean('setPaused: paused', paused)),
+    setPaused: (paused) => live('setPaused').setPaused(boolean('setPaused: paused', paused)),
     /** One fixed step (N), meant for while paused. */
-    step: () => app.step(),
-    /** Stops the animation loop. */
-    stop: () => { running = false; },
+    step: () => live('step').step(),
+    /** Stops the animation loop (the instance stays; `destroy()` frees it). */
+    stop: () => { destroyed || stopLoop(); },
+    /** Frees everything: the loop, every listener and observer, the GPU device, the wasm
+     *  objects. The handle refuses every call afterwards. */
+    destroy: () => {
+      if (destroyed) return;
+      destroyed = true;
+      stopLoop();
+      listening.abort();
+      resizer.disconnect();
+      sight.disconnect();
+      controls.remove();
+      if (document.pointerLockElement === canvas) document.exitPointerLock();
+      try {
+        app.destroy();
+        app.free();
+      } catch {
+        // After a panic the module refuses calls; its memory goes with the page.
+      }
+    },
+    /** Test hooks: lose the GPU device (it is recreated and the game goes on), panic. */
+    debugLoseDevice: () => live('debugLoseDevice').debugLoseDevice(),
+    debugPanic: () => live('debugPanic').debugPanic(),
   });
 }
 
@@ -131,7 +305,9 @@ const MOVE_KEYS = {
 };
 const LOOK_PER_PIXEL = 0.006;
 
-function attachControls(canvas, app) {
+/** Pointer, wheel, touch and gamepad on `canvas`, keys on `keyTarget` (the canvas, or window
+ *  for a full-page app); every listener goes with `signal`. */
+function attachControls(canvas, app, keyTarget, signal) {
   const held = new Set();
   let touch = null;
   const sendControls = () => {
@@ -163,7 +339,8 @@ function attachControls(canvas, app) {
     app.setPointer(Math.max(-1, Math.min(1, x)), Math.max(-1, Math.min(1, y)), aspect(), grab);
   };
   canvas.tabIndex = canvas.tabIndex >= 0 ? canvas.tabIndex : 0;
-  touch = attachTouch(canvas, app, sendControls);
+  touch = attachTouch(canvas, app, sendControls, signal);
+  const focused = () => keyTarget === window || canvas.getRootNode().activeElement === canvas;
   let drag = null;
   canvas.addEventListener('pointerdown', (e) => {
     if (e.pointerType === 'touch') return;
@@ -179,7 +356,7 @@ function attachControls(canvas, app) {
     pointAt(e, true);
     drag = { x: e.clientX, y: e.clientY };
     canvas.setPointerCapture(e.pointerId);
-  });
+  }, { signal });
   canvas.addEventListener('pointermove', (e) => {
     if (e.pointerType === 'touch') return;
     if (locked()) {
@@ -193,14 +370,14 @@ function attachControls(canvas, app) {
       app.look(-(e.clientX - drag.x) * LOOK_PER_PIXEL, (e.clientY - drag.y) * LOOK_PER_PIXEL);
     }
     drag = { x: e.clientX, y: e.clientY };
-  });
+  }, { signal });
   canvas.addEventListener('pointerup', (e) => {
     if (e.pointerType === 'touch') return;
     drag = null;
     if (locked()) app.setPointer(0, 0, aspect(), false);
     else app.clearPointer();
-  });
-  window.addEventListener('keydown', (e) => {
+  }, { signal });
+  keyTarget.addEventListener('keydown', (e) => {
     if (e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement) return;
     if (MOVE_KEYS[e.code] || e.code === 'Space' || e.code.startsWith('Shift')) {
       held.add(e.code);
@@ -217,24 +394,28 @@ function attachControls(canvas, app) {
     if (e.code === 'KeyR' && !e.repeat) app.reset();
     if (e.code === 'KeyP' && !e.repeat) app.setPaused(!app.stats().paused);
     if (e.code === 'KeyN') app.step();
-  });
-  window.addEventListener('keyup', (e) => {
+  }, { signal });
+  keyTarget.addEventListener('keyup', (e) => {
     if (held.delete(e.code)) sendControls();
-  });
-  // A key released while the page had no focus never sends keyup: let go of everything.
-  window.addEventListener('blur', () => { held.clear(); sendControls(); });
+  }, { signal });
+  // A key released while the page (or the canvas) had no focus never sends keyup: let go of
+  // everything.
+  keyTarget.addEventListener('blur', () => { held.clear(); sendControls(); }, { signal });
+  // Embedded (keys on the canvas), the wheel zooms only once the demo has the focus: before
+  // that it scrolls the page, as readers expect.
   canvas.addEventListener('wheel', (e) => {
+    if (!focused()) return;
     e.preventDefault();
     app.zoom(-Math.sign(e.deltaY));
-  }, { passive: false });
-  return { pollGamepad: gamepadPoller(app, sendControls) };
+  }, { passive: false, signal });
+  return { pollGamepad: gamepadPoller(app, sendControls, focused), remove: () => touch.button.remove() };
 }
 
 // Touch: a virtual stick where a finger lands on the left half, dragging on the right half
 // looks, and a jump button (shown once the canvas is touched).
 const STICK_PX = 60;
 
-function attachTouch(canvas, app, sendControls) {
+function attachTouch(canvas, app, sendControls, signal) {
   const state = { x: 0, y: 0, jump: false };
   let stick = null;
   let look = null;
@@ -247,9 +428,9 @@ function attachTouch(canvas, app, sendControls) {
     'border-radius:50%;opacity:0.7;touch-action:none';
   canvas.parentElement?.appendChild(button);
   const press = (down) => (e) => { e.preventDefault(); state.jump = down; sendControls(); };
-  button.addEventListener('pointerdown', press(true));
-  button.addEventListener('pointerup', press(false));
-  button.addEventListener('pointercancel', press(false));
+  button.addEventListener('pointerdown', press(true), { signal });
+  button.addEventListener('pointerup', press(false), { signal });
+  button.addEventListener('pointercancel', press(false), { signal });
   canvas.style.touchAction = 'none';
   canvas.addEventListener('pointerdown', (e) => {
     if (e.pointerType !== 'touch') return;
@@ -261,7 +442,7 @@ function attachTouch(canvas, app, sendControls) {
       look = { id: e.pointerId, x: e.clientX, y: e.clientY };
     }
     canvas.setPointerCapture(e.pointerId);
-  });
+  }, { signal });
   canvas.addEventListener('pointermove', (e) => {
     if (stick?.id === e.pointerId) {
       const dx = (e.clientX - stick.x) / STICK_PX;
@@ -275,7 +456,7 @@ function attachTouch(canvas, app, sendControls) {
       look.x = e.clientX;
       look.y = e.clientY;
     }
-  });
+  }, { signal });
   const end = (e) => {
     if (stick?.id === e.pointerId) {
       stick = null;
@@ -285,9 +466,9 @@ function attachTouch(canvas, app, sendControls) {
     }
     if (look?.id === e.pointerId) look = null;
   };
-  canvas.addEventListener('pointerup', end);
-  canvas.addEventListener('pointercancel', end);
-  return { state };
+  canvas.addEventListener('pointerup', end, { signal });
+  canvas.addEventListener('pointercancel', end, { signal });
+  return { state, button };
 }
 
 // Gamepad (standard mapping): left stick moves, right stick looks, A jumps, X throws, the left
@@ -295,12 +476,12 @@ function attachTouch(canvas, app, sendControls) {
 const DEAD_ZONE = 0.15;
 const PAD_LOOK_PER_SECOND = 2.5;
 
-function gamepadPoller(app, sendControls) {
+function gamepadPoller(app, sendControls, focused) {
   let active = false;
   let throwWasDown = false;
   return (dt) => {
     const pad = navigator.getGamepads?.().find((p) => p && p.connected);
-    if (!pad) return;
+    if (!pad || !focused()) return;
     const axis = (i) => (Math.abs(pad.axes[i] ?? 0) > DEAD_ZONE ? pad.axes[i] : 0);
     const down = (i) => Boolean(pad.buttons[i]?.pressed);
     const [mx, my, lx, ly] = [axis(0), -axis(1), axis(2), axis(3)];

@@ -68,16 +68,18 @@ function choiceControl(options, value, onChange) {
 export function attachPanel(container, wobble) {
   const error = element('div', { className: 'wobble-error', role: 'status' });
   const controls = new Map();
+  // The focused control, also inside a shadow root (<wobble-demo>).
+  const active = () => container.getRootNode().activeElement;
   const refresh = () => {
     const stats = wobble.stats();
     for (const p of wobble.params()) {
       const control = controls.get(p.key);
-      if (!control || control === document.activeElement) continue;
+      if (!control || control === active()) continue;
       if (control.type === 'checkbox') control.checked = p.value === '1';
       else control.value = p.value;
     }
     const shadows = controls.get('shadows');
-    if (shadows !== document.activeElement) shadows.value = stats.shadows;
+    if (shadows !== active()) shadows.value = stats.shadows;
     pause.textContent = stats.paused ? 'Resume' : 'Pause';
   };
   const report = (action) => {

@@ -105,6 +105,11 @@ impl App {
         self.step_limit = limit;
     }
 
+    /// The step limit `set_step_limit` set.
+    pub fn step_limit(&self) -> Option<u64> {
+        self.step_limit
+    }
+
     /// One frame of the loop: take input, update, step as the clock says. Returns steps taken.
     pub fn frame(&mut self, real_dt: f64, input: &InputState) -> u32 {
         self.input = input.sanitized();

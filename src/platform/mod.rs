@@ -1,6 +1,6 @@
 //! Platform shells. All `cfg(target_arch = "wasm32")` code of the crate lives here.
 //!
-//! - `web` (wasm32): the wasm-bindgen API the page's JavaScript drives.
+//! - `web` (wasm32): the wasm-bindgen API the page's JavaScript drives; `web_gpu` its device.
 //! - `web_peers` (wasm32): the peer bench's problems for `web/bench/peers.mjs`.
 //! - [`headless`] (native): offscreen capture, image comparison, and the command line.
 
@@ -20,6 +20,8 @@ pub mod replay_native;
 mod soak_native;
 #[cfg(target_arch = "wasm32")]
 mod web;
+#[cfg(target_arch = "wasm32")]
+mod web_gpu;
 #[cfg(target_arch = "wasm32")]
 mod web_peers;
 

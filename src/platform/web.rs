@@ -1,25 +1,21 @@
 //! The browser shell: a wasm-bindgen API that the page's JavaScript drives
 //! (`web/main.js` owns the canvas, resizes and the requestAnimationFrame loop).
 
+use super::web_gpu::Gpu;
 use crate::app::{App, LoopConfig};
 use crate::extract::ExtractedFrame;
 use crate::game::InputState;
-use crate::render::{GpuContext, Renderer};
-use crate::scene::load_scene;
+use crate::render::ShadowMode;
+use crate::scene::{load_scene, parse_scene, SceneDesc};
 use wasm_bindgen::prelude::*;
 
-const NO_ADAPTER_HINT: &str = "this browser offers no WebGPU adapter \
-    (try a current Chrome, Edge or Firefox, or enable WebGPU in its settings)";
-
-/// A running Wobble in one canvas.
+/// A running Wobble in one canvas: the simulation, and the GPU side while it has one.
 #[wasm_bindgen]
 pub struct Wobble {
     app: App,
-    ctx: GpuContext,
-    surface: wgpu::Surface<'static>,
-    config: wgpu::SurfaceConfiguration,
-    view_format: wgpu::TextureFormat,
-    renderer: Renderer,
+    /// None after `destroy`; replaced after a device loss.
+    gpu: Option<Gpu>,
+    shadow_mode: ShadowMode,
     frame: ExtractedFrame,
     input: InputState,
     last_ms: Option<f64>,
@@ -29,6 +25,34 @@ pub struct Wobble {
     physics_ms: f64,
     /// CPU milliseconds of extracting and encoding a frame, smoothed.
     render_cpu_ms: f64,
+}
+
+/// The global property the panic hook writes its message to, for the page's error state
+/// (after a panic the module traps, so the page cannot ask Rust for the message).
+const PANIC_PROPERTY: &str = "__wobblePanic";
+
+/// Logs panics to the console and leaves their message where the page finds it.
+pub(super) fn install_panic_hook() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        std::panic::set_hook(Box::new(|info| {
+            console_error_panic_hook::hook(info);
+            let _ = js_sys::Reflect::set(
+                &js_sys::global(),
+                &PANIC_PROPERTY.into(),
+                &info.to_string().into(),
+            );
+        }));
+    });
+}
+
+/// A built-in scene by name, or the scene JSON `text` fetched from `name` (a URL).
+fn scene_from(name: &str, text: Option<String>) -> Result<SceneDesc, JsError> {
+    let scene = match text {
+        Some(text) => parse_scene(name, &text),
+        None => load_scene(name),
+    };
+    scene.map_err(|e| JsError::new(&e.to_string()))
 }
 
 /// The built-in scene names (the page loads only these).
@@ -69,62 +93,21 @@ pub fn replay_hash(text: &str, source: &str) -> Result<String, JsError> {
     Ok(format!("{:016x}", app.game().state_hash()))
 }
 
-/// Starts `scene` (a built-in name) in `canvas`. `step_limit` (from the page's `?steps=N`)
-/// stops the simulation after that many fixed steps, so tests see a known frame; `samples`
-/// (`?msaa=`) is 4 (the default) or 1 samples per pixel.
+/// Starts `scene` (a built-in name, or a URL whose fetched JSON is `scene_text`) on `gpu`.
+/// `step_limit` (from the page's `?steps=N`) stops the simulation after that many fixed steps,
+/// so tests see a known frame.
 #[wasm_bindgen(js_name = startWobble)]
-pub async fn start_wobble(
-    canvas: web_sys::HtmlCanvasElement,
+pub fn start_wobble(
+    gpu: Gpu,
     scene: String,
+    scene_text: Option<String>,
     step_limit: Option<f64>,
-    samples: Option<u32>,
 ) -> Result<Wobble, JsError> {
-    console_error_panic_hook::set_once();
-    let scene = load_scene(&scene).map_err(|e| JsError::new(&e.to_string()))?;
-    let scene_name = scene.name.clone();
-    let (width, height) = (canvas.width().max(1), canvas.height().max(1));
-    let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
-        backends: wgpu::Backends::BROWSER_WEBGPU,
-        ..wgpu::InstanceDescriptor::new_without_display_handle()
-    });
-    let surface = instance
-        .create_surface(wgpu::SurfaceTarget::Canvas(canvas))
-        .map_err(|e| JsError::new(&format!("cannot use the canvas for WebGPU: {e}")))?;
-    let ctx = GpuContext::new(instance, Some(&surface), NO_ADAPTER_HINT)
-        .await
-        .map_err(|e| JsError::new(&e.to_string()))?;
-    let caps = surface.get_capabilities(&ctx.adapter);
-    // Canvases offer non-sRGB formats; draw through an sRGB view of them, as the native
-    // capture does, so both encode colour identically.
-    let format = caps
-        .formats
-        .iter()
-        .copied()
-        .find(|f| !f.is_srgb())
-        .or_else(|| caps.formats.first().copied())
-        .ok_or_else(|| JsError::new("the canvas offers no texture format"))?;
-    let view_format = format.add_srgb_suffix();
-    let config = wgpu::SurfaceConfiguration {
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-        format,
-        color_space: Default::default(),
-        width,
-        height,
-        present_mode: wgpu::PresentMode::Fifo,
-        desired_maximum_frame_latency: 2,
-        alpha_mode: wgpu::CompositeAlphaMode::Opaque,
-        view_formats: vec![view_format],
-    };
-    surface.configure(&ctx.device, &config);
-    let mut renderer = Renderer::with_samples(
-        &ctx.device,
-        view_format,
-        samples.unwrap_or(crate::render::SAMPLES),
-    );
-    // The HUD's render ms: GPU timestamps where the adapter has them, else CPU time.
-    renderer.enable_gpu_ms(&ctx.device, &ctx.queue);
+    install_panic_hook();
+    let desc = scene_from(&scene, scene_text)?;
+    let scene_name = desc.name.clone();
     let mut app =
-        App::new(scene, LoopConfig::default()).map_err(|e| JsError::new(&e.to_string()))?;
+        App::new(desc, LoopConfig::default()).map_err(|e| JsError::new(&e.to_string()))?;
     app.set_step_limit(
         step_limit
             .filter(|s| s.is_finite() && *s >= 0.0)
@@ -132,11 +115,8 @@ pub async fn start_wobble(
     );
     Ok(Wobble {
         app,
-        ctx,
-        surface,
-        config,
-        view_format,
-        renderer,
+        shadow_mode: gpu.renderer.shadow_mode(),
+        gpu: Some(gpu),
         frame: ExtractedFrame::default(),
         input: InputState::default(),
         last_ms: None,
@@ -152,11 +132,72 @@ impl Wobble {
     /// The canvas's drawing buffer changed size (CSS size times devicePixelRatio).
     /// Zero sizes are remembered and draw nothing until the canvas has area again.
     pub fn resize(&mut self, width: u32, height: u32) {
-        self.config.width = width;
-        self.config.height = height;
-        if width > 0 && height > 0 {
-            self.surface.configure(&self.ctx.device, &self.config);
+        if let Some(gpu) = &mut self.gpu {
+            gpu.resize(width, height);
         }
+    }
+
+    /// Whether the GPU device is gone (lost, or destroyed by a test's `debugLoseDevice`): the
+    /// page then makes a new `Gpu` and hands it to `replaceGpu`. Nothing steps meanwhile.
+    #[wasm_bindgen(js_name = deviceLost)]
+    pub fn device_lost(&self) -> bool {
+        self.gpu.as_ref().is_none_or(Gpu::is_lost)
+    }
+
+    /// Draws from now on with `gpu` (after a device loss): same game, same step, same shadow
+    /// mode and size; the clock restarts so the pause does not become a jump.
+    #[wasm_bindgen(js_name = replaceGpu)]
+    pub fn replace_gpu(&mut self, mut gpu: Gpu) {
+        if let Some(old) = &self.gpu {
+            gpu.resize(old.config.width, old.config.height);
+        }
+        gpu.renderer.set_shadow_mode(self.shadow_mode);
+        self.gpu = Some(gpu);
+        self.last_ms = None;
+    }
+
+    /// Test hook: destroys the device as a driver reset would lose it.
+    #[wasm_bindgen(js_name = debugLoseDevice)]
+    pub fn debug_lose_device(&self) {
+        if let Some(gpu) = &self.gpu {
+            gpu.ctx.device.destroy();
+        }
+    }
+
+    /// Test hook: panics, as a bug would, so the page's error state can be checked.
+    #[wasm_bindgen(js_name = debugPanic)]
+    pub fn debug_panic(&self) {
+        panic!("debugPanic was called (a test of the page's error state)");
+    }
+
+    /// Frees the GPU device and its resources now; the page calls `free()` after this.
+    pub fn destroy(&mut self) {
+        if let Some(gpu) = self.gpu.take() {
+            gpu.destroy();
+        }
+    }
+
+    /// Forgets the last frame's time, so the next frame steps nothing (after a pause for being
+    /// offscreen or in a hidden tab: the simulation continues without a jump).
+    #[wasm_bindgen(js_name = restartClock)]
+    pub fn restart_clock(&mut self) {
+        self.last_ms = None;
+    }
+
+    /// Switches to another scene (a built-in name, or a URL whose fetched JSON is `text`); on
+    /// an error the running scene stays.
+    #[wasm_bindgen(js_name = setScene)]
+    pub fn set_scene(&mut self, name: &str, text: Option<String>) -> Result<(), JsError> {
+        let desc = scene_from(name, text)?;
+        let scene_name = desc.name.clone();
+        let mut app =
+            App::new(desc, LoopConfig::default()).map_err(|e| JsError::new(&e.to_string()))?;
+        app.set_step_limit(self.app.step_limit());
+        app.set_paused(self.app.paused());
+        self.app = app;
+        self.scene_name = scene_name;
+        self.last_ms = None;
+        Ok(())
     }
 
     /// Look by a pointer drag or mouse move, radians (yaw to the left, pitch upward): orbits
@@ -221,7 +262,10 @@ impl Wobble {
                 "unknown shadow mode `{mode}`: use volumes or maps"
             ))
         })?;
-        self.renderer.set_shadow_mode(mode);
+        self.shadow_mode = mode;
+        if let Some(gpu) = &mut self.gpu {
+            gpu.renderer.set_shadow_mode(mode);
+        }
         Ok(())
     }
 
@@ -253,8 +297,13 @@ impl Wobble {
         self.input.zoom += steps;
     }
 
-    /// One animation frame at `now_ms` (the requestAnimationFrame timestamp).
+    /// One animation frame at `now_ms` (the requestAnimationFrame timestamp). Without a
+    /// working device nothing steps or draws (the page is replacing it).
     pub fn frame(&mut self, now_ms: f64) {
+        if self.device_lost() {
+            self.last_ms = None;
+            return;
+        }
         let dt = self.last_ms.map_or(0.0, |last| (now_ms - last) / 1000.0);
         self.last_ms = Some(now_ms);
         let performance = web_sys::window().and_then(|w| w.performance());
@@ -270,29 +319,30 @@ impl Wobble {
             };
         }
         self.input = self.input.held();
-        let (width, height) = (self.config.width, self.config.height);
+        let Some(gpu) = &mut self.gpu else { return };
+        let (width, height) = (gpu.config.width, gpu.config.height);
         if width == 0 || height == 0 {
             return;
         }
-        let texture = match self.surface.get_current_texture() {
+        let texture = match gpu.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(t)
             | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                self.surface.configure(&self.ctx.device, &self.config);
+                gpu.surface.configure(&gpu.ctx.device, &gpu.config);
                 return;
             }
             _ => return,
         };
         let view = texture.texture.create_view(&wgpu::TextureViewDescriptor {
-            format: Some(self.view_format),
+            format: Some(gpu.view_format),
             ..Default::default()
         });
         let render_start = performance.as_ref().map(|p| p.now());
         self.app
             .extract(width as f32 / height as f32, &mut self.frame);
-        self.renderer.render(
-            &self.ctx.device,
-            &self.ctx.queue,
+        gpu.renderer.render(
+            &gpu.ctx.device,
+            &gpu.ctx.queue,
             &self.frame,
             &view,
             (width, height),
@@ -300,7 +350,7 @@ impl Wobble {
         if let (Some(p), Some(start)) = (&performance, render_start) {
             self.render_cpu_ms = 0.9 * self.render_cpu_ms + 0.1 * (p.now() - start);
         }
-        self.ctx.queue.present(texture);
+        gpu.ctx.queue.present(texture);
         self.rendered_frames += 1;
     }
 
@@ -316,7 +366,11 @@ impl Wobble {
         let game = self.app.game();
         let world = game.world.stats();
         let substeps = f64::from(world.substeps.max(1));
-        let pass = self.renderer.stats();
+        let gpu = self
+            .gpu
+            .as_ref()
+            .ok_or_else(|| JsError::new("this Wobble was destroyed"))?;
+        let pass = gpu.renderer.stats();
         let (particles, springs) = game.bodies.iter().fold((0usize, 0usize), |(p, s), b| {
             game.world.mesh(b.handle).map_or((p, s), |m| {
                 (p + m.particles.pos.len(), s + m.springs.ends.len())
@@ -329,17 +383,18 @@ impl Wobble {
             ("steps", (self.app.steps() as f64).into()),
             ("simTime", self.app.sim_time().into()),
             ("scene", self.scene_name.clone().into()),
-            ("adapter", self.ctx.adapter_name().into()),
-            ("backend", self.ctx.backend_name().into()),
-            ("width", self.config.width.into()),
-            ("height", self.config.height.into()),
-            ("shadows", self.renderer.shadow_mode().name().into()),
+            ("adapter", gpu.ctx.adapter_name().into()),
+            ("backend", gpu.ctx.backend_name().into()),
+            ("width", gpu.config.width.into()),
+            ("height", gpu.config.height.into()),
+            ("shadows", self.shadow_mode.name().into()),
             ("bodies", (game.world.body_count() as f64).into()),
             ("awake", world.bodies_awake.into()),
             ("asleep", world.bodies_asleep.into()),
             ("contacts", (world.contacts as f64 / substeps).into()),
             ("physicsMs", self.physics_ms.into()),
             ("paused", self.app.paused().into()),
+            ("deviceLost", self.device_lost().into()),
             ("renderCpuMs", self.render_cpu_ms.into()),
             ("particles", (particles as f64).into()),
             ("springs", (springs as f64).into()),
@@ -363,7 +418,7 @@ impl Wobble {
                 js_sys::Array::of3(&eye.x.into(), &eye.y.into(), &eye.z.into()).into(),
             ),
         ];
-        if let Some(ms) = self.renderer.gpu_ms() {
+        if let Some(ms) = gpu.renderer.gpu_ms() {
             fields.push(("gpuMs", ms.into()));
         }
         if let Some(p) = &game.player {

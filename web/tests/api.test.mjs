@@ -38,6 +38,11 @@ const BAD_MOUNTS = [
   ['{ shadows: "soft" }', 'mount: shadows must be one of "volumes", "maps"'],
   ['{ msaa: 2 }', 'mount: msaa must be one of 1, 4, got 2'],
   ['{ scnee: "level" }', 'mount options: unknown option "scnee"'],
+  ['{ keys: "all" }', 'mount: keys must be one of "focus", "page", got "all"'],
+  ['{ paused: 1 }', 'mount: paused must be true or false, got 1'],
+  ['{ pauseWhenHidden: "no" }', 'mount: pauseWhenHidden must be true or false'],
+  ['{ onFrame: 3 }', 'mount: onFrame must be a function, got 3'],
+  ['{ scene: "missing/scene.json" }', 'missing/scene.json: HTTP 404'],
   ['"level"', 'mount options must be an object, got "level"'],
 ];
 

@@ -2,20 +2,11 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdirSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { BASE_URL, NO_WEBGPU_FLAGS, openBrowser, waitForStats } from './browser.mjs';
+import { BASE_URL, BIN, NO_WEBGPU_FLAGS, compareImages, openBrowser, waitForStats } from './browser.mjs';
 
-const OUT = process.env.WOBBLE_OUT ?? 'target/browser';
-const BIN = process.env.WOBBLE_BIN ?? 'target/release/wobble';
 const REFERENCE = process.env.WOBBLE_REFERENCE_DIR ?? 'tests/reference';
-// SwiftShader and lavapipe rasterise and round a little differently (measured: mean 0.022,
-// p99 0.11). Above these limits the difference is real: a wrong light raises the mean, a
-// missing or misplaced object raises the 99th percentile (a ball moved gives p99 0.97).
-const MAX_FLIP_MEAN = 0.05;
-const MAX_FLIP_P99 = 0.4;
-mkdirSync(OUT, { recursive: true });
 
 test('frames advance and the console stays clean', async () => {
   const browser = await openBrowser();
@@ -57,18 +48,9 @@ test('canvas follows the window size and devicePixelRatio', async () => {
   }
 });
 
-/** Screenshots the canvas and FLIP-compares it with native reference `name`; returns the output. */
+/** FLIP-compares a canvas screenshot with native reference `name`; returns the output. */
 function compareWithNative(png, name) {
-  const actual = join(OUT, `${name}.browser.png`);
-  writeFileSync(actual, png);
-  const reference = join(REFERENCE, `${name}.png`);
-  const diff = join(OUT, `${name}.browser-diff.png`);
-  const out = execFileSync(BIN, ['compare', '--reference', reference, '--actual', actual,
-    '--diff', diff, '--max-mean', String(MAX_FLIP_MEAN),
-    '--max-p99', String(MAX_FLIP_P99)], { encoding: 'utf8' });
-  const colours = Number(/actual_colours=(\d+)/.exec(out)?.[1] ?? 0);
-  assert.ok(colours > 100, `canvas looks blank: only ${colours} colours`);
-  return out.trim();
+  return compareImages(png, join(REFERENCE, `${name}.png`), name);
 }
 
 test('canvas is lit and matches the native capture of the same step', async () => {

@@ -105,7 +105,8 @@ fn respond(root: &Path, request: &tiny_http::Request) -> tiny_http::ResponseBox 
     let (Some(content_type), Ok(bytes)) = (mime(&file), std::fs::read(&file)) else {
         return not_found();
     };
-    let mut response = tiny_http::Response::from_data(bytes);
+    // A length rather than chunks, so the page can show download progress.
+    let mut response = tiny_http::Response::from_data(bytes).with_chunked_threshold(usize::MAX);
     for (name, value) in [
         ("Content-Type", content_type),
         ("Cache-Control", "no-store"),

@@ -112,6 +112,13 @@ fn serves_the_page_with_its_types_and_nothing_else() {
         assert!(head.contains("x-content-type-options: nosniff"), "{target}");
         assert_eq!(got, body, "{target}");
     }
+    // Big files too carry their length (not chunks): the page's progress bar needs it.
+    let big = "\0".repeat(100_000);
+    write(&tree.root, "pkg/big_bg.wasm", &big);
+    let (status, head, got) = get(port, "GET", "/pkg/big_bg.wasm");
+    assert_eq!((status, got.len()), (200, big.len()));
+    assert!(head.contains("content-length: 100000"), "{head}");
+    assert!(!head.contains("chunked"), "{head}");
     let refused = [
         "/.git/config",
         "/.git/",

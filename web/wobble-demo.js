@@ -1,0 +1,280 @@
+// <wobble-demo>: Wobble as an HTML element, for any page (an ES module, no build step).
+//
+//   <script type="module" src="web/wobble-demo.js"></script>
+//   <wobble-demo scene="jelly" autoplay></wobble-demo>
+//
+// Attributes (each also a property): scene (built-in name or scene JSON URL), shadows
+// (volumes|maps), controls (HUD and panel), autoplay (run once loaded; else it waits paused
+// behind a play button), paused, loading (eager|lazy: lazy starts when scrolled near the
+// viewport), poster (image shown until the first frame), steps (stop after N fixed steps).
+// Methods: play(), pause(), reset(), setScene(name), stats(); `api` is the full mount handle.
+// Events: load (first frame drawn), progress ({ what, loaded, total }), error ({ message }),
+// frame (at most four a second, detail: stats). Sized by CSS like an <img>; 640 x 360 unless
+// the page says otherwise. Removing it from the page frees its GPU device and listeners.
+import { mount } from './main.js';
+import { attachHud, attachPanel } from './panel.js';
+
+const ATTRIBUTES = ['scene', 'shadows', 'controls', 'autoplay', 'paused', 'loading', 'poster', 'steps'];
+const FRAME_EVENT_MS = 250;
+/** How far outside the viewport a lazy demo starts loading. */
+const LAZY_MARGIN = '200px';
+
+const STYLE = `
+:host { display: inline-block; position: relative; width: 640px; height: 360px;
+  overflow: hidden; contain: content; background: #6b85a8; color: #f2f2f2;
+  font: 13px/1.4 system-ui, sans-serif; vertical-align: top; }
+:host([hidden]) { display: none; }
+canvas { display: block; width: 100%; height: 100%; outline: none; touch-action: none; }
+canvas:focus-visible { outline: 2px solid #9cf; outline-offset: -2px; }
+.poster { position: absolute; inset: 0; width: 100%; height: 100%; object-fit: cover; }
+.progress { position: absolute; left: 10%; right: 10%; bottom: 14px; height: 4px;
+  background: #ffffff40; border-radius: 2px; }
+.progress > div { height: 100%; width: 0; background: #fff; border-radius: 2px; }
+.play { position: absolute; left: 50%; top: 50%; transform: translate(-50%, -50%);
+  width: 64px; height: 64px; border: 0; border-radius: 50%; background: #1d2430c0;
+  color: #fff; font-size: 26px; cursor: pointer; }
+.message { position: absolute; inset: 0; display: flex; align-items: center;
+  justify-content: center; padding: 1rem; background: #1d2430; text-align: center;
+  white-space: pre-line; }
+.hud { position: absolute; left: 0.5rem; bottom: 0.4rem; opacity: 0.85; font-size: 11px;
+  text-shadow: 0 1px 2px #0008; pointer-events: none; }
+.side { position: absolute; right: 0.5rem; top: 0.4rem; max-height: calc(100% - 1rem);
+  overflow: auto; }
+[hidden] { display: none !important; }
+`;
+
+export class WobbleDemo extends HTMLElement {
+  static observedAttributes = ATTRIBUTES;
+
+  #parts;
+  #handle = null;
+  #starting = null;
+  /** Bumped by every start and stop, so a start that finishes after a removal cleans up. */
+  #generation = 0;
+  #lazy = null;
+  #lastFrameEvent = 0;
+  #loaded = false;
+  #error = null;
+  #stopUi = [];
+
+  constructor() {
+    super();
+    const root = this.attachShadow({ mode: 'open' });
+    const css = new URL('./panel.css', import.meta.url);
+    root.innerHTML = `<style>${STYLE}</style><link rel="stylesheet" href="${css}">` +
+      '<canvas part="canvas" aria-label="Wobble 3D scene"></canvas>' +
+      '<img class="poster" part="poster" alt="" hidden>' +
+      '<div class="progress" part="progress" hidden><div></div></div>' +
+      '<button class="play" part="play" type="button" aria-label="Play" hidden>&#9654;</button>' +
+      '<div class="hud" part="hud" hidden></div><div class="side" part="panel" hidden></div>' +
+      '<div class="message" part="message" role="alert" hidden></div>';
+    const $ = (selector) => root.querySelector(selector);
+    this.#parts = {
+      canvas: $('canvas'), poster: $('.poster'), progress: $('.progress'), bar: $('.progress > div'),
+      play: $('.play'), hud: $('.hud'), side: $('.side'), message: $('.message'),
+    };
+    this.#parts.play.addEventListener('click', () => { this.play(); this.#parts.canvas.focus(); });
+  }
+
+  connectedCallback() {
+    this.#showPoster();
+    if (this.loading === 'lazy') {
+      this.#lazy = new IntersectionObserver((entries) => {
+        if (entries.some((e) => e.isIntersecting)) {
+          this.#lazy?.disconnect();
+          this.#lazy = null;
+          this.#start();
+        }
+      }, { rootMargin: LAZY_MARGIN });
+      this.#lazy.observe(this);
+    } else {
+      this.#start();
+    }
+  }
+
+  disconnectedCallback() {
+    this.#lazy?.disconnect();
+    this.#lazy = null;
+    this.#teardown();
+  }
+
+  attributeChangedCallback(name, old, value) {
+    if (old === value) return;
+    const api = this.#handle;
+    if (name === 'poster') this.#showPoster();
+    if (!api) return;
+    try {
+      if (name === 'shadows') api.setShadowMode(value ?? 'volumes');
+      if (name === 'paused') this.#setPaused(value !== null);
+      if (name === 'controls') this.#showControls();
+      if (name === 'scene') this.setScene(value ?? 'basic').catch(() => {});
+      if (name === 'steps') this.#restart();
+    } catch (error) {
+      this.#fail(error);
+    }
+  }
+
+  get scene() { return this.getAttribute('scene') ?? 'basic'; }
+  set scene(v) { this.setAttribute('scene', v); }
+  get shadows() { return this.getAttribute('shadows') ?? 'volumes'; }
+  set shadows(v) { this.setAttribute('shadows', v); }
+  get controls() { return this.hasAttribute('controls'); }
+  set controls(v) { this.toggleAttribute('controls', Boolean(v)); }
+  get autoplay() { return this.hasAttribute('autoplay'); }
+  set autoplay(v) { this.toggleAttribute('autoplay', Boolean(v)); }
+  get paused() { return this.hasAttribute('paused'); }
+  set paused(v) { this.toggleAttribute('paused', Boolean(v)); }
+  get loading() { return this.getAttribute('loading') === 'lazy' ? 'lazy' : 'eager'; }
+  set loading(v) { this.setAttribute('loading', v); }
+  get poster() { return this.getAttribute('poster') ?? ''; }
+  set poster(v) { this.setAttribute('poster', v); }
+  get steps() { return this.hasAttribute('steps') ? Number(this.getAttribute('steps')) : undefined; }
+  set steps(v) { v === undefined || v === null ? this.removeAttribute('steps') : this.setAttribute('steps', String(v)); }
+
+  /** The mount handle (web/main.js) once started, else null: every call of the embedding API. */
+  get api() { return this.#handle; }
+  /** The error message that stopped the demo, or null. */
+  get error() { return this.#error; }
+
+  /** Runs the simulation (and clears `paused`). */
+  play() { this.paused = false; }
+  /** Pauses the simulation (and sets `paused`); frames keep drawing. */
+  pause() { this.paused = true; }
+  /** Starts the scene again. */
+  reset() { this.#handle?.reset(); }
+  /** Switches the scene (built-in name or URL); resolves once it runs, rejects with the message. */
+  async setScene(name) {
+    if (!this.#handle) {
+      if (this.getAttribute('scene') !== name) this.setAttribute('scene', name);
+      return;
+    }
+    try {
+      await this.#handle.setScene(name);
+      if (this.getAttribute('scene') !== name) this.setAttribute('scene', name);
+    } catch (error) {
+      this.#dispatch('error', { message: String(error?.message ?? error) });
+      throw error;
+    }
+  }
+  /** The running demo's numbers (see the README's stats list); `{ error }` or `{ loading }`. */
+  stats() {
+    if (this.#error) return { error: this.#error };
+    return this.#handle ? this.#handle.stats() : { loading: true };
+  }
+
+  async #start() {
+    if (this.#starting || this.#handle) return;
+    const generation = ++this.#generation;
+    this.#error = null;
+    this.#parts.message.hidden = true;
+    this.#parts.progress.hidden = false;
+    this.#parts.bar.style.width = '0';
+    this.#loaded = false;
+    const steps = this.steps;
+    this.#starting = mount(this.#parts.canvas, {
+      scene: this.scene,
+      shadows: this.shadows,
+      steps,
+      paused: this.paused || !this.autoplay,
+      onProgress: (p) => {
+        if (generation !== this.#generation) return;
+        if (p.total > 0) this.#parts.bar.style.width = `${Math.min(100, (100 * p.loaded) / p.total)}%`;
+        this.#dispatch('progress', p);
+      },
+      onFrame: () => this.#frame(generation),
+      onError: (message) => this.#fail(message),
+    });
+    try {
+      const handle = await this.#starting;
+      if (generation !== this.#generation) {
+        handle.destroy();
+        return;
+      }
+      this.#handle = handle;
+      this.#parts.play.hidden = !(this.paused || !this.autoplay);
+      // Without autoplay the demo waits paused; `paused` then says so.
+      if (!this.autoplay && !this.paused) this.toggleAttribute('paused', true);
+      this.#showControls();
+    } catch (error) {
+      if (generation === this.#generation) this.#fail(error);
+    } finally {
+      if (generation === this.#generation) this.#starting = null;
+    }
+  }
+
+  #frame(generation) {
+    if (generation !== this.#generation || !this.#handle) return;
+    if (!this.#loaded) {
+      this.#loaded = true;
+      this.#parts.poster.hidden = true;
+      this.#parts.progress.hidden = true;
+      this.#dispatch('load', {});
+    }
+    const now = performance.now();
+    if (now - this.#lastFrameEvent >= FRAME_EVENT_MS) {
+      this.#lastFrameEvent = now;
+      this.#dispatch('frame', this.#handle.stats());
+    }
+  }
+
+  #setPaused(paused) {
+    this.#handle?.setPaused(paused);
+    this.#parts.play.hidden = !paused;
+  }
+
+  #showControls() {
+    for (const stop of this.#stopUi) stop();
+    this.#stopUi = [];
+    const { hud, side } = this.#parts;
+    hud.replaceChildren();
+    side.replaceChildren();
+    hud.hidden = side.hidden = !this.controls;
+    if (!this.controls || !this.#handle) return;
+    this.#stopUi.push(attachHud(hud, this.#handle));
+    const panel = attachPanel(side, this.#handle);
+    this.#stopUi.push(panel.stop);
+  }
+
+  #showPoster() {
+    const { poster } = this.#parts;
+    if (this.poster && !this.#loaded) {
+      poster.src = new URL(this.poster, document.baseURI).href;
+      poster.hidden = false;
+    } else {
+      poster.hidden = true;
+    }
+  }
+
+  #restart() {
+    this.#teardown();
+    if (this.isConnected) this.#start();
+  }
+
+  #teardown() {
+    this.#generation += 1;
+    this.#starting = null;
+    for (const stop of this.#stopUi) stop();
+    this.#stopUi = [];
+    this.#handle?.destroy();
+    this.#handle = null;
+    this.#loaded = false;
+    this.#parts.hud.replaceChildren();
+    this.#parts.side.replaceChildren();
+  }
+
+  #fail(error) {
+    const message = String(error?.message ?? error);
+    this.#error = message;
+    this.#parts.progress.hidden = true;
+    this.#parts.play.hidden = true;
+    this.#parts.message.textContent = message;
+    this.#parts.message.hidden = false;
+    this.#dispatch('error', { message });
+  }
+
+  #dispatch(type, detail) {
+    this.dispatchEvent(new CustomEvent(type, { detail }));
+  }
+}
+
+if (!customElements.get('wobble-demo')) customElements.define('wobble-demo', WobbleDemo);
