@@ -2,7 +2,6 @@
 // read-only handle; `destroy()` takes it all down again. Every argument is checked
 // (web/checks.js): a bad one throws, naming it. The canvas follows its CSS size times
 // devicePixelRatio. `<wobble-demo>` (web/wobble-demo.js) is the element built on it.
-import init, { builtinScenes, createGpu, physicsHash, replayHash, sceneHash, startWobble } from '../pkg/wobble.js';
 import { boolean, knownKeys, oneOf, settingValue, text, wholeNumber } from './checks.js';
 
 /** Most steps a hash call may run (about 5 minutes of the level at 120 Hz). */
@@ -12,9 +11,17 @@ const MAX_STEP_LIMIT = 2 ** 31 - 1;
 
 const NO_WEBGPU = 'Wobble needs WebGPU, and this browser does not offer it.\n' +
   'Try a current Chrome, Edge or Firefox, or enable WebGPU in the browser settings.';
+const NO_GPU = 'Wobble needs WebGPU or WebGL2, and this browser offers neither.\n' +
+  'Try a current Chrome, Edge, Firefox or Safari, or turn on hardware acceleration.';
+
+/** The two builds: WebGPU, and the WebGL2 fallback (larger: it carries wgpu-core and naga). */
+const BUILDS = {
+  webgpu: { glue: '../pkg/wobble.js', wasm: '../pkg/wobble_bg.wasm' },
+  webgl: { glue: '../pkg-gl/wobble.js', wasm: '../pkg-gl/wobble_bg.wasm' },
+};
 
 const MOUNT_OPTIONS = ['scene', 'steps', 'shadows', 'msaa', 'keys', 'paused', 'pauseWhenHidden',
-  'onProgress', 'onFrame', 'onError'];
+  'backend', 'onProgress', 'onFrame', 'onError'];
 
 /** Shows a full-page message instead of a blank canvas. */
 export function showMessage(element, text) {
@@ -22,32 +29,67 @@ export function showMessage(element, text) {
   element.hidden = false;
 }
 
-let wasmLoad = null;
-const progressListeners = new Set();
+const loads = new Map();
+let autoBackend = null;
 
-/** Loads and compiles the wasm once per page (streaming: the server sends application/wasm);
- *  `onProgress({ what: 'wasm', loaded, total })` hears its bytes arrive (`total` is 0 when the
- *  server sends no length). Later callers get the same module at once. */
-export function loadWobble(onProgress) {
-  if (!wasmLoad) {
-    if (onProgress) progressListeners.add(onProgress);
-    const url = new URL('../pkg/wobble_bg.wasm', import.meta.url);
-    wasmLoad = fetch(url).then((response) => {
+/** Which build `backend` ('auto', 'webgpu' or 'webgl') means here: auto takes WebGPU when the
+ *  browser has it and gives an adapter, else WebGL2; neither is an error. */
+export function chooseBackend(backend = 'auto') {
+  oneOf('backend', backend, ['auto', 'webgpu', 'webgl']);
+  if (backend === 'webgpu') {
+    return navigator.gpu ? Promise.resolve('webgpu') : Promise.reject(new Error(NO_WEBGPU));
+  }
+  const webgl2 = () => {
+    if (!document.createElement('canvas').getContext('webgl2')) throw new Error(NO_GPU);
+    return 'webgl';
+  };
+  if (backend === 'webgl') return Promise.resolve().then(webgl2);
+  autoBackend ??= (async () => {
+    try {
+      if (navigator.gpu && await navigator.gpu.requestAdapter()) return 'webgpu';
+    } catch {
+      // A browser that throws here has no usable WebGPU either.
+    }
+    return webgl2();
+  })();
+  return autoBackend;
+}
+
+/** Loads and compiles one build's wasm once per page (streaming: the server sends
+ *  application/wasm); resolves to `{ module, wasm, backend }`. `onProgress({ what: 'wasm',
+ *  loaded, total })` hears its bytes arrive (`total` is 0 when the server sends no length);
+ *  later callers get the same module at once. */
+export async function loadWobble(onProgress, backend = 'auto') {
+  const build = await chooseBackend(backend);
+  let load = loads.get(build);
+  if (!load) {
+    const listeners = new Set(onProgress ? [onProgress] : []);
+    const { glue, wasm } = BUILDS[build];
+    const url = new URL(wasm, import.meta.url);
+    const promise = (async () => {
+      const module = await import(new URL(glue, import.meta.url).href);
+      const response = await fetch(url);
       if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
       const total = Number(response.headers.get('content-length') ?? 0);
       const report = (loaded) => {
-        for (const listener of progressListeners) listener({ what: 'wasm', loaded, total });
+        for (const listener of listeners) listener({ what: 'wasm', loaded, total });
       };
-      return init({ module_or_path: countingResponse(response, report) });
-    }).finally(() => progressListeners.clear());
+      const exports = await module.default({ module_or_path: countingResponse(response, report) });
+      return { module, wasm: exports, backend: build };
+    })().finally(() => listeners.clear());
+    load = { promise, listeners };
+    loads.set(build, load);
     // A failed load may be retried (a flaky network), not cached.
-    wasmLoad.catch(() => { wasmLoad = null; });
+    promise.catch(() => loads.delete(build));
   } else if (onProgress) {
     // Still loading: hear the rest; loaded: one event saying so.
-    progressListeners.add(onProgress);
-    wasmLoad.then(() => { progressListeners.delete(onProgress); onProgress({ what: 'wasm', loaded: 1, total: 1 }); }, () => {});
+    load.listeners.add(onProgress);
+    load.promise.then(() => {
+      load.listeners.delete(onProgress);
+      onProgress({ what: 'wasm', loaded: 1, total: 1 });
+    }, () => {});
   }
-  return wasmLoad;
+  return load.promise;
 }
 
 /** The same response, its body counted as it streams (`report(bytesSoFar)`). */
@@ -87,14 +129,15 @@ async function resolveScene(what, scene, scenes, onProgress) {
  *  `shadows` ('volumes'|'maps'), `msaa` (1|4), `keys` ('focus': only while the canvas has the
  *  focus, the default; 'page': anywhere on the page), `paused` (start paused),
  *  `pauseWhenHidden` (default true: no stepping or drawing while the canvas is offscreen or
- *  the tab hidden), callbacks `onProgress({ what, loaded, total })`, `onFrame()` (every
+ *  the tab hidden), `backend` ('auto', the default: WebGPU where the browser has it, else the
+ *  WebGL2 build; 'webgpu'; 'webgl'), callbacks `onProgress({ what, loaded, total })`, `onFrame()` (every
  *  drawn frame), `onError(message)` (a panic or a failed device). */
 export async function mount(canvas, options = {}) {
   const loadMs = performance.now();
   knownKeys('mount options', options, MOUNT_OPTIONS);
   const {
     scene = 'basic', steps, shadows = 'volumes', msaa = 4, keys = 'focus', paused = false,
-    pauseWhenHidden = true, onProgress, onFrame, onError,
+    pauseWhenHidden = true, backend = 'auto', onProgress, onFrame, onError,
   } = options;
   if (!(canvas instanceof HTMLCanvasElement)) {
     throw new TypeError(`mount: the first argument must be a <canvas>, got ${String(canvas)}`);
@@ -106,13 +149,14 @@ export async function mount(canvas, options = {}) {
   oneOf('mount: keys', keys, ['focus', 'page']);
   boolean('mount: paused', paused);
   boolean('mount: pauseWhenHidden', pauseWhenHidden);
+  oneOf('mount: backend', backend, ['auto', 'webgpu', 'webgl']);
   for (const [name, f] of [['onProgress', onProgress], ['onFrame', onFrame], ['onError', onError]]) {
     if (f !== undefined && typeof f !== 'function') {
       throw new TypeError(`mount: ${name} must be a function, got ${String(f)}`);
     }
   }
-  if (!navigator.gpu) throw new Error(NO_WEBGPU);
-  const wasm = await loadWobble(onProgress);
+  const { module, wasm, backend: build } = await loadWobble(onProgress, backend);
+  const { builtinScenes, createGpu, physicsHash, replayHash, sceneHash, startWobble } = module;
   const scenes = builtinScenes();
   const first = await resolveScene('mount: scene', scene, scenes, onProgress);
   sizeCanvas(canvas, canvas.clientWidth, canvas.clientHeight, window.devicePixelRatio);
@@ -218,7 +262,7 @@ export async function mount(canvas, options = {}) {
      *  whether it steps and draws now (false offscreen, in a hidden tab, destroyed or failed). */
     stats: () => ({
       ...live('stats').stats(), loadMs, firstFrameMs, wasmBytes: wasm.memory.buffer.byteLength,
-      running: frameRequest !== null, visible: visible(), deviceRecoveries,
+      running: frameRequest !== null, visible: visible(), deviceRecoveries, build,
     }),
     /** Hash of the physics state after `steps` steps of the determinism scenario. */
     physicsHash: (steps) => physicsHash(wholeNumber('physicsHash: steps', steps, 0, MAX_HASH_STEPS)),

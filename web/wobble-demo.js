@@ -6,7 +6,8 @@
 // Attributes (each also a property): scene (built-in name or scene JSON URL), shadows
 // (volumes|maps), controls (HUD and panel), autoplay (run once loaded; else it waits paused
 // behind a play button), paused, loading (eager|lazy: lazy starts when scrolled near the
-// viewport), poster (image shown until the first frame), steps (stop after N fixed steps).
+// viewport), poster (image shown until the first frame), steps (stop after N fixed steps),
+// backend (auto|webgpu|webgl: auto takes WebGPU where the browser has it, else WebGL2).
 // Methods: play(), pause(), reset(), setScene(name), stats(); `api` is the full mount handle.
 // Events: load (first frame drawn), progress ({ what, loaded, total }), error ({ message }),
 // frame (at most four a second, detail: stats). Sized by CSS like an <img>; 640 x 360 unless
@@ -14,7 +15,8 @@
 import { mount } from './main.js';
 import { attachHud, attachPanel } from './panel.js';
 
-const ATTRIBUTES = ['scene', 'shadows', 'controls', 'autoplay', 'paused', 'loading', 'poster', 'steps'];
+const ATTRIBUTES = ['scene', 'shadows', 'controls', 'autoplay', 'paused', 'loading', 'poster', 'steps',
+  'backend'];
 const FRAME_EVENT_MS = 250;
 /** How far outside the viewport a lazy demo starts loading. */
 const LAZY_MARGIN = '200px';
@@ -108,7 +110,7 @@ export class WobbleDemo extends HTMLElement {
       if (name === 'paused') this.#setPaused(value !== null);
       if (name === 'controls') this.#showControls();
       if (name === 'scene') this.setScene(value ?? 'basic').catch(() => {});
-      if (name === 'steps') this.#restart();
+      if (name === 'steps' || name === 'backend') this.#restart();
     } catch (error) {
       this.#fail(error);
     }
@@ -130,6 +132,8 @@ export class WobbleDemo extends HTMLElement {
   set poster(v) { this.setAttribute('poster', v); }
   get steps() { return this.hasAttribute('steps') ? Number(this.getAttribute('steps')) : undefined; }
   set steps(v) { v === undefined || v === null ? this.removeAttribute('steps') : this.setAttribute('steps', String(v)); }
+  get backend() { return this.getAttribute('backend') ?? 'auto'; }
+  set backend(v) { this.setAttribute('backend', v); }
 
   /** The mount handle (web/main.js) once started, else null: every call of the embedding API. */
   get api() { return this.#handle; }
@@ -175,6 +179,7 @@ export class WobbleDemo extends HTMLElement {
       scene: this.scene,
       shadows: this.shadows,
       steps,
+      backend: this.backend,
       paused: this.paused || !this.autoplay,
       onProgress: (p) => {
         if (generation !== this.#generation) return;
@@ -213,7 +218,10 @@ export class WobbleDemo extends HTMLElement {
     const now = performance.now();
     if (now - this.#lastFrameEvent >= FRAME_EVENT_MS) {
       this.#lastFrameEvent = now;
-      this.#dispatch('frame', this.#handle.stats());
+      const stats = this.#handle.stats();
+      // The panel's Pause and the P key pause too: the attribute follows them.
+      if (stats.paused !== this.paused) this.toggleAttribute('paused', stats.paused);
+      this.#dispatch('frame', stats);
     }
   }
 

@@ -6,8 +6,20 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use wasm_bindgen::prelude::*;
 
+#[cfg(not(feature = "webgl"))]
+const BACKEND: wgpu::Backends = wgpu::Backends::BROWSER_WEBGPU;
+#[cfg(not(feature = "webgl"))]
+const API: &str = "WebGPU";
+#[cfg(not(feature = "webgl"))]
 const NO_ADAPTER_HINT: &str = "this browser offers no WebGPU adapter \
     (try a current Chrome, Edge or Firefox, or enable WebGPU in its settings)";
+#[cfg(feature = "webgl")]
+const BACKEND: wgpu::Backends = wgpu::Backends::GL;
+#[cfg(feature = "webgl")]
+const API: &str = "WebGL2";
+#[cfg(feature = "webgl")]
+const NO_ADAPTER_HINT: &str = "this browser offers neither WebGPU nor WebGL2 \
+    (try a current Chrome, Edge, Firefox or Safari, or turn on hardware acceleration)";
 
 /// Device, surface and renderer for one canvas (made by `createGpu`, handed to a `Wobble`).
 #[wasm_bindgen]
@@ -30,30 +42,47 @@ pub async fn create_gpu(
     super::web::install_panic_hook();
     let (width, height) = (canvas.width(), canvas.height());
     let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
-        backends: wgpu::Backends::BROWSER_WEBGPU,
+        backends: BACKEND,
         ..wgpu::InstanceDescriptor::new_without_display_handle()
     });
     let surface = instance
         .create_surface(wgpu::SurfaceTarget::Canvas(canvas))
-        .map_err(|e| JsError::new(&format!("cannot use the canvas for WebGPU: {e}")))?;
+        .map_err(|e| JsError::new(&format!("cannot use the canvas for {API}: {e}")))?;
     let ctx = GpuContext::new(instance, Some(&surface), NO_ADAPTER_HINT)
         .await
         .map_err(|e| JsError::new(&e.to_string()))?;
+    #[cfg(feature = "webgl")]
+    {
+        // wgpu-core's default treats every validation error as fatal (a panic); log it to the
+        // console instead, as the browser's WebGPU does.
+        ctx.device.on_uncaptured_error(Arc::new(|e: wgpu::Error| {
+            web_sys::console::error_1(&format!("wgpu error: {e}").into());
+        }));
+    }
     let lost = Arc::new(AtomicBool::new(false));
     let flag = Arc::clone(&lost);
     ctx.device
         .set_device_lost_callback(move |_, _| flag.store(true, Ordering::Relaxed));
     let caps = surface.get_capabilities(&ctx.adapter);
-    // Canvases offer non-sRGB formats; draw through an sRGB view of them, as the native
-    // capture does, so both encode colour identically.
+    // Draw into sRGB, as the native capture does, so both encode colour identically. WebGPU
+    // canvases offer non-sRGB formats: draw through an sRGB view of one. WebGL2 has no
+    // reinterpreting views, but its canvas offers an sRGB format itself.
+    let views = ctx
+        .adapter
+        .get_downlevel_capabilities()
+        .flags
+        .contains(wgpu::DownlevelFlags::SURFACE_VIEW_FORMATS);
     let format = caps
         .formats
         .iter()
         .copied()
-        .find(|f| !f.is_srgb())
+        .find(|f| f.is_srgb() != views)
         .or_else(|| caps.formats.first().copied())
         .ok_or_else(|| JsError::new("the canvas offers no texture format"))?;
-    let view_format = format.add_srgb_suffix();
+    let view_format = match views {
+        true => format.add_srgb_suffix(),
+        false => format,
+    };
     let config = wgpu::SurfaceConfiguration {
         usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
         format,
@@ -63,7 +92,7 @@ pub async fn create_gpu(
         present_mode: wgpu::PresentMode::Fifo,
         desired_maximum_frame_latency: 2,
         alpha_mode: wgpu::CompositeAlphaMode::Opaque,
-        view_formats: vec![view_format],
+        view_formats: if views { vec![view_format] } else { vec![] },
     };
     if width > 0 && height > 0 {
         surface.configure(&ctx.device, &config);

@@ -40,7 +40,9 @@ impl GpuContext {
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("wobble device"),
                 required_features: adapter.features() & optional,
-                required_limits: wgpu::Limits::downlevel_defaults()
+                // WebGL2's limits everywhere: what passes natively also fits the page's
+                // WebGL2 build (no storage buffers, no compute, 16 KiB uniform bindings).
+                required_limits: wgpu::Limits::downlevel_webgl2_defaults()
                     .using_resolution(adapter.limits()),
                 experimental_features: wgpu::ExperimentalFeatures::disabled(),
                 memory_hints: wgpu::MemoryHints::Performance,

@@ -305,3 +305,28 @@ test('errors show in the element: a bad scene, a missing scene file, a panic', a
     await browser.close();
   }
 });
+
+test('the WebGL2 build renders the shadow-box scene with its shadow volumes, as native GL does', async () => {
+  const browser = await openBrowser({ width: 320, height: 180 });
+  const { page } = browser;
+  try {
+    await page.goto(`${BASE_URL}?scene=shadow-box&steps=0&hud=0&backend=webgl`);
+    const shown = await page.waitForFunction(() => {
+      const s = window.wobble?.stats?.();
+      return s && (s.error || s.frame >= 3) ? s : null;
+    }, null, { timeout: 60000, polling: 50 }).then((h) => h.jsonValue());
+    assert.equal(shown.error, undefined, shown.error);
+    assert.equal(shown.build, 'webgl');
+    assert.equal(shown.backend, 'gl');
+    assert.equal(shown.shadows, 'volumes');
+    const png = await page.locator('#wobble').screenshot();
+    const native = join(OUT, 'webgl-shadow-box.native-gl.png');
+    execFileSync(BIN, ['screenshot', '--scene', 'shadow-box', '--frames', '0', '--size', '320x180',
+      '--out', native], { encoding: 'utf8', env: { ...process.env, WGPU_BACKEND: 'gl' } });
+    console.log(`WebGL2 vs native GL: ${compareImages(png, native, 'webgl-shadow-box')};` +
+      ` first frame ${(shown.firstFrameMs - shown.loadMs).toFixed(0)} ms after mount`);
+    assert.deepEqual(browser.consoleErrors, []);
+  } finally {
+    await browser.close();
+  }
+});

@@ -4,7 +4,7 @@ import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { BASE_URL, BIN, NO_WEBGPU_FLAGS, compareImages, openBrowser, waitForStats } from './browser.mjs';
+import { BASE_URL, BIN, FLAGS, NO_WEBGPU_FLAGS, compareImages, openBrowser, waitForStats } from './browser.mjs';
 
 const REFERENCE = process.env.WOBBLE_REFERENCE_DIR ?? 'tests/reference';
 
@@ -85,15 +85,34 @@ test('shadow maps in the page match the native shadow-map capture; M switches mo
   }
 });
 
-test('a browser without WebGPU gets a message, not a blank canvas', async () => {
-  const browser = await openBrowser({ flags: NO_WEBGPU_FLAGS });
+test('a browser without WebGPU gets the WebGL2 build; WebGPU users never download it', async () => {
+  for (const [flags, build, notFetched] of [[FLAGS, 'webgpu', 'pkg-gl/'], [NO_WEBGPU_FLAGS, 'webgl', 'pkg/']]) {
+    const browser = await openBrowser({ flags });
+    const fetched = [];
+    browser.page.on('request', (r) => fetched.push(new URL(r.url()).pathname));
+    try {
+      await browser.page.goto(`${BASE_URL}?scene=basic&hud=0`);
+      const stats = await waitForStats(browser.page, (s) => s.frame >= 3);
+      assert.equal(stats.error, undefined, stats.error);
+      assert.equal(stats.build, build);
+      assert.deepEqual(fetched.filter((path) => path.startsWith(`/${notFetched}`)), [],
+        `the ${build} page fetched the other build`);
+      assert.deepEqual(browser.consoleErrors, []);
+    } finally {
+      await browser.close();
+    }
+  }
+});
+
+test('a browser with neither WebGPU nor WebGL2 gets a message, not a blank canvas', async () => {
+  const browser = await openBrowser({ flags: [...NO_WEBGPU_FLAGS, '--disable-webgl', '--disable-webgl2'] });
   try {
     await browser.page.goto(`${BASE_URL}?scene=basic`);
     const stats = await waitForStats(browser.page, () => false);
-    assert.match(stats.error, /WebGPU/);
+    assert.match(stats.error, /WebGPU or WebGL2/);
     const message = browser.page.locator('#wobble-message');
     assert.equal(await message.isVisible(), true);
-    assert.match(await message.textContent(), /WebGPU/);
+    assert.match(await message.textContent(), /WebGPU or WebGL2/);
   } finally {
     await browser.close();
   }

@@ -14,7 +14,7 @@ pub struct Server {
 }
 
 /// Top-level folders the page needs (the peers bench loads ammo.js from `web/node_modules`).
-const SERVED_FOLDERS: [&str; 4] = ["web", "pkg", "assets", "examples"];
+const SERVED_FOLDERS: [&str; 5] = ["web", "pkg", "pkg-gl", "assets", "examples"];
 
 /// The MIME type of a file the page may load; None for any other type (never served).
 fn mime(path: &Path) -> Option<&'static str> {

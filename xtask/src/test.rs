@@ -193,6 +193,22 @@ pub fn run(update_references: bool) -> Result<(), String> {
             "warnings",
         ]),
     );
+    step(
+        "clippy wasm32 webgl",
+        cargo(&[
+            "clippy",
+            "-p",
+            "wobble",
+            "--lib",
+            "--target",
+            "wasm32-unknown-unknown",
+            "--features",
+            "webgl",
+            "--",
+            "-D",
+            "warnings",
+        ]),
+    );
     let mut counts = Counts::default();
     step("cargo test", cargo_tests(&mut counts, update_references));
     step(

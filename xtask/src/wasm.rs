@@ -5,19 +5,28 @@ use crate::setup;
 use std::path::Path;
 use std::process::Command;
 
-/// Builds `pkg/` (wasm + JS glue) with wasm-pack in release, wasm-opt from npm's binaryen, with
-/// SIMD on (`.cargo/config.toml`).
+/// Builds the page's two wasm packages with wasm-pack in release, wasm-opt from npm's binaryen,
+/// SIMD on (`.cargo/config.toml`): `pkg/` (WebGPU) and `pkg-gl/` (the WebGL2 fallback, feature
+/// `webgl`, its own target folder so neither build invalidates the other's cache).
 pub fn build(root: &Path) -> Result<(), String> {
-    build_into(root, "pkg", false)
+    build_into(root, "pkg", Flavour::WebGpu)?;
+    build_into(root, "pkg-gl", Flavour::WebGl)
 }
 
 /// The same build without SIMD into `pkg-scalar/` (own target folder, so neither build
 /// invalidates the other's cache), for `cargo xtask bench`.
 pub fn build_scalar(root: &Path) -> Result<(), String> {
-    build_into(root, "pkg-scalar", true)
+    build_into(root, "pkg-scalar", Flavour::Scalar)
 }
 
-fn build_into(root: &Path, out_dir: &str, scalar: bool) -> Result<(), String> {
+#[derive(Clone, Copy, PartialEq)]
+enum Flavour {
+    WebGpu,
+    WebGl,
+    Scalar,
+}
+
+fn build_into(root: &Path, out_dir: &str, flavour: Flavour) -> Result<(), String> {
     let mut cmd = Command::new("wasm-pack");
     cmd.current_dir(root)
         .env("PATH", setup::tool_path(root))
@@ -31,9 +40,16 @@ fn build_into(root: &Path, out_dir: &str, scalar: bool) -> Result<(), String> {
             "--no-typescript",
         ])
         .arg("--no-pack");
-    if scalar {
-        cmd.env("RUSTFLAGS", "-C target-feature=-simd128")
-            .env("CARGO_TARGET_DIR", root.join("target/wasm-scalar"));
+    match flavour {
+        Flavour::WebGpu => {}
+        Flavour::WebGl => {
+            cmd.env("CARGO_TARGET_DIR", root.join("target/wasm-gl"))
+                .args(["--", "--features", "webgl"]);
+        }
+        Flavour::Scalar => {
+            cmd.env("RUSTFLAGS", "-C target-feature=-simd128")
+                .env("CARGO_TARGET_DIR", root.join("target/wasm-scalar"));
+        }
     }
     command::run(&mut cmd)?;
     let wasm = root.join(out_dir).join("wobble_bg.wasm");
