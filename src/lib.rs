@@ -13,6 +13,7 @@
 //! [`extract`] (a CPU snapshot of one frame) -> [`render`] (the only module that uses wgpu)
 //! -> [`platform`] (browser canvas or native headless capture). [`app`] runs the
 //! fixed-timestep loop that ties them together and is shared by every platform.
+//! [`model`] loads glTF characters and meshes as plain data beside [`scene`].
 //! [`physics`] is the mass-spring core (pure Rust), `lab` (native only) measures its integrators
 //! and [`bench`] holds the benchmark problems.
 
@@ -22,6 +23,7 @@ pub mod app;
 pub mod bench;
 pub mod extract;
 pub mod game;
+pub mod model;
 // Native only: it writes files and reads the clock.
 #[cfg(not(target_arch = "wasm32"))]
 pub mod lab;

@@ -1,9 +1,11 @@
-//! Once a scene runs, a world step allocates nothing (scratch buffers are owned by the world).
+//! Once a scene runs, a world step allocates nothing (scratch buffers are owned by the world),
+//! and neither does posing a character (sampling and blending clips, joint matrices, the CPU
+//! skinning).
 
 mod common;
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use common::world::{soft_cube, world_with_ground};
 use glam::Vec3;
@@ -11,12 +13,24 @@ use wobble::physics::world::{Material, SphereDesc, WorldConfig};
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    // Per thread, so the tests (run in parallel) count only their own allocations; a const
+    // Cell needs no allocation of its own.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
+
+fn count() {
+    ALLOCATIONS.with(|c| c.set(c.get() + 1));
+}
 
 // SAFETY: forwards to the system allocator and only counts.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         // SAFETY: same contract as ours.
         unsafe { System.alloc(layout) }
     }
@@ -25,7 +39,7 @@ unsafe impl GlobalAlloc for Counting {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         // SAFETY: same contract as ours.
         unsafe { System.realloc(ptr, layout, size) }
     }
@@ -60,10 +74,46 @@ fn world_step_does_not_allocate_once_running() {
     for _ in 0..120 {
         world.step(1.0 / 60.0).expect("step");
     }
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = allocations();
     for _ in 0..60 {
         world.step(1.0 / 60.0).expect("step");
     }
-    let during = ALLOCATIONS.load(Ordering::Relaxed) - before;
+    let during = allocations() - before;
     assert_eq!(during, 0, "{during} allocations in 60 steps");
+}
+
+#[test]
+fn posing_a_character_does_not_allocate_once_running() {
+    use wobble::model::{character, load_model, skin_vertices, SkinScratch, NO_RESOURCES};
+    let model =
+        load_model("character.glb", &character::character_glb(), NO_RESOURCES).expect("loads");
+    let (walk, run) = (
+        model.clip("walk").expect("walk"),
+        model.clip("run").expect("run"),
+    );
+    let (mut a, mut b) = (model.rest_pose(), model.rest_pose());
+    let mut scratch = SkinScratch::default();
+    let (mut positions, mut normals) = (Vec::new(), Vec::new());
+    let mut frame = |t: f32| {
+        // Walk blending into run by speed, as the player will.
+        model.clips[walk].sample_into(t, true, &mut a);
+        model.clips[run].sample_into(t * 1.3, true, &mut b);
+        a.blend_towards(&b, 0.4);
+        scratch.pose(&model, 0, &a);
+        skin_vertices(
+            &model.meshes[0],
+            &scratch.globals,
+            &scratch.joints,
+            &mut positions,
+            &mut normals,
+        );
+    };
+    frame(0.0);
+    let before = allocations();
+    for k in 0..120 {
+        frame(k as f32 / 60.0);
+    }
+    let during = allocations() - before;
+    assert_eq!(during, 0, "{during} allocations in 120 posed frames");
+    assert_eq!(positions.len(), model.meshes[0].positions.len());
 }

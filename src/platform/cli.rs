@@ -31,7 +31,11 @@ const USAGE: &str = "usage:
       prints the same), the camera's minimum clearance and the physics ms per step
   wobble soak [--scene all|NAME,NAME] [--seconds S]
       every built-in scene (or those named) for S simulated seconds (default 3600) without
-      input, on all cores: energy against its bound, the lowest point, lost bodies, live bytes";
+      input, on all cores: energy against its bound, the lowest point, lost bodies, live bytes
+  wobble assets [--out DIR]
+      write the generated models (the character) into DIR (default assets/models)
+  wobble model --input FILE.glb|FILE.gltf
+      load a glTF model: its meshes, joints and clips, and the load time";
 
 /// Runs the command line; returns the exit code.
 pub fn main() -> i32 {
@@ -49,6 +53,11 @@ pub fn main() -> i32 {
         Some("pile") => pile(&Flags::parse("pile", &args[1..])),
         Some("replay") => replay(&Flags::parse("replay", &args[1..])),
         Some("soak") => soak(&Flags::parse("soak", &args[1..])),
+        Some("assets") => Flags::parse("assets", &args[1..]).and_then(|f| {
+            super::model_native::write_assets(Path::new(f.get("out").unwrap_or("assets/models")))
+        }),
+        Some("model") => Flags::parse("model", &args[1..])
+            .and_then(|f| super::model_native::describe(Path::new(f.require("input")?))),
         Some("help" | "--help" | "-h") => {
             println!("{USAGE}");
             Ok(())
@@ -102,6 +111,8 @@ const COMMAND_FLAGS: &[(&str, &[&str], &[&str])] = &[
     ("pile", &["cubes", "seconds", "every"], &[]),
     ("replay", &["input", "scene", "steps", "trace"], &[]),
     ("soak", &["scene", "seconds"], &[]),
+    ("assets", &["out"], &[]),
+    ("model", &["input"], &[]),
 ];
 
 /// `--name value` pairs and bare `--switch`es, checked against the command's own flags: an

@@ -11,6 +11,8 @@ pub mod headless;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod live_bytes;
 #[cfg(not(target_arch = "wasm32"))]
+mod model_native;
+#[cfg(not(target_arch = "wasm32"))]
 mod peers_native;
 #[cfg(not(target_arch = "wasm32"))]
 mod pile_native;

@@ -1,0 +1,636 @@
+//! glTF 2.0 bytes to a [`Model`], checking every byte range and value before it is read.
+
+use super::{
+    Channel, Clip, Interpolation, Model, ModelError, ModelMesh, ModelNode, Property, Skin,
+    Skinning, Trs, MAX_JOINTS,
+};
+use base64::Engine as _;
+use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
+use gltf::accessor::DataType;
+
+/// A resolver for files without neighbouring resources (`.glb`, or `.gltf` with data URIs).
+pub const NO_RESOURCES: fn(&str) -> Result<Vec<u8>, String> =
+    |uri| Err(format!("no file `{uri}` was given with the model"));
+
+/// Loads a `.glb` or `.gltf` file from disk; buffers it names are read next to it.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn load_model_file(path: &std::path::Path) -> Result<Model, ModelError> {
+    let name = path.display().to_string();
+    let bytes =
+        std::fs::read(path).map_err(|e| ModelError::new(&name, "the file", e.to_string()))?;
+    let dir = path
+        .parent()
+        .map(std::path::Path::to_path_buf)
+        .unwrap_or_default();
+    load_model(&name, &bytes, |uri| {
+        // Only plain names next to the file: no absolute paths, no climbing out.
+        if uri.contains("..") || uri.starts_with('/') || uri.contains(':') {
+            return Err(format!("`{uri}` is not a file name next to the model"));
+        }
+        std::fs::read(dir.join(uri)).map_err(|e| format!("`{uri}`: {e}"))
+    })
+}
+
+/// The page has no files: every resource comes through [`load_model`]'s resolver.
+#[cfg(target_arch = "wasm32")]
+pub fn load_model_file(path: &std::path::Path) -> Result<Model, ModelError> {
+    Err(ModelError::new(
+        &path.display().to_string(),
+        "the file",
+        "the page reads models through fetch, not from disk",
+    ))
+}
+
+/// Parses glTF 2.0 (`.glb`, or `.gltf` JSON) from `bytes`; `source_name` is in every error;
+/// `resolve` returns the bytes of a buffer the file names by URI (data URIs are decoded here).
+pub fn load_model(
+    source_name: &str,
+    bytes: &[u8],
+    mut resolve: impl FnMut(&str) -> Result<Vec<u8>, String>,
+) -> Result<Model, ModelError> {
+    let err = |place: &str, problem: String| ModelError::new(source_name, place, problem);
+    let binary = bytes.starts_with(b"glTF");
+    if source_name.ends_with(".glb") && !binary {
+        let head: Vec<String> = bytes.iter().take(4).map(|b| format!("{b:02x}")).collect();
+        return Err(err(
+            "the file",
+            format!(
+                "a .glb must start with the magic `glTF`, this one starts with {}",
+                head.join(" ")
+            ),
+        ));
+    }
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| err("the file", e.to_string()))?;
+    let doc = &gltf.document;
+    let mut buffers = Vec::new();
+    for buffer in doc.buffers() {
+        let place = format!("buffers[{}]", buffer.index());
+        let data = match buffer.source() {
+            gltf::buffer::Source::Bin => gltf.blob.clone().ok_or_else(|| {
+                err(
+                    &place,
+                    "names the binary chunk, and the file has none".into(),
+                )
+            })?,
+            gltf::buffer::Source::Uri(uri) => match uri.strip_prefix("data:") {
+                Some(data) => decode_data_uri(data).map_err(|p| err(&place, p))?,
+                None => resolve(uri).map_err(|p| err(&place, p))?,
+            },
+        };
+        if data.len() < buffer.length() {
+            return Err(err(
+                &place,
+                format!(
+                    "declares {} bytes and holds only {} (truncated?)",
+                    buffer.length(),
+                    data.len()
+                ),
+            ));
+        }
+        buffers.push(data);
+    }
+    let read = Reader {
+        source_name,
+        buffers: &buffers,
+    };
+    let nodes = read_nodes(doc, source_name)?;
+    let order = parents_first(&nodes);
+    let skins = doc
+        .skins()
+        .map(|s| read.skin(&s))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut meshes = Vec::new();
+    for node in doc.nodes() {
+        let Some(mesh) = node.mesh() else { continue };
+        let skin = node.skin().map(|s| s.index());
+        for primitive in mesh.primitives() {
+            meshes.push(read.primitive(&mesh, &primitive, node.index(), skin, &skins)?);
+        }
+    }
+    let clips = doc
+        .animations()
+        .map(|a| read.clip(&a))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Model {
+        source: source_name.to_owned(),
+        meshes,
+        nodes,
+        order,
+        skins,
+        clips,
+    })
+}
+
+fn decode_data_uri(data: &str) -> Result<Vec<u8>, String> {
+    let (kind, payload) = data.split_once(',').ok_or("a data URI without a comma")?;
+    if !kind.ends_with(";base64") {
+        return Err(format!("data URI `{kind}` is not base64"));
+    }
+    base64::engine::general_purpose::STANDARD
+        .decode(payload)
+        .map_err(|e| format!("bad base64 in its data URI: {e}"))
+}
+
+fn read_nodes(doc: &gltf::Document, source_name: &str) -> Result<Vec<ModelNode>, ModelError> {
+    let mut nodes: Vec<ModelNode> = doc
+        .nodes()
+        .map(|n| {
+            let (t, r, s) = n.transform().decomposed();
+            ModelNode {
+                name: n
+                    .name()
+                    .map_or_else(|| format!("node {}", n.index()), str::to_owned),
+                parent: None,
+                rest: Trs {
+                    translation: Vec3::from(t),
+                    rotation: Quat::from_array(r).normalize(),
+                    scale: Vec3::from(s),
+                },
+            }
+        })
+        .collect();
+    for n in doc.nodes() {
+        let place = format!("nodes[{}]", n.index());
+        let rest = nodes[n.index()].rest;
+        let values = rest
+            .translation
+            .to_array()
+            .into_iter()
+            .chain(rest.rotation.to_array())
+            .chain(rest.scale.to_array());
+        if values.into_iter().any(|v| !v.is_finite()) {
+            return Err(ModelError::new(
+                source_name,
+                place,
+                "its transform is not finite",
+            ));
+        }
+        for child in n.children() {
+            let c = &mut nodes[child.index()];
+            if c.parent.is_some() || child.index() == n.index() {
+                return Err(ModelError::new(
+                    source_name,
+                    place,
+                    format!(
+                        "node {} has two parents (the hierarchy must be a tree)",
+                        child.index()
+                    ),
+                ));
+            }
+            c.parent = Some(n.index());
+        }
+    }
+    // A cycle leaves nodes no root reaches.
+    if parents_first(&nodes).len() != nodes.len() {
+        return Err(ModelError::new(
+            source_name,
+            "nodes",
+            "the hierarchy has a cycle",
+        ));
+    }
+    Ok(nodes)
+}
+
+/// Node indices, each parent before its children (a cycle's nodes are left out).
+fn parents_first(nodes: &[ModelNode]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..nodes.len())
+        .filter(|&i| nodes[i].parent.is_none())
+        .collect();
+    let mut next = 0;
+    while next < order.len() {
+        let parent = order[next];
+        order.extend((0..nodes.len()).filter(|&i| nodes[i].parent == Some(parent)));
+        next += 1;
+    }
+    order
+}
+
+struct Reader<'a> {
+    source_name: &'a str,
+    buffers: &'a [Vec<u8>],
+}
+
+impl Reader<'_> {
+    fn err(&self, place: &str, problem: impl Into<String>) -> ModelError {
+        ModelError::new(self.source_name, place, problem)
+    }
+
+    /// The accessor's elements as f32 components (`width` per element; normalised integers
+    /// become 0..1 or -1..1), after checking its byte range lies inside its buffer.
+    fn floats(
+        &self,
+        place: &str,
+        accessor: &gltf::Accessor,
+        width: usize,
+    ) -> Result<Vec<f32>, ModelError> {
+        let bytes = self.elements(place, accessor, width)?;
+        let size = accessor.data_type().size();
+        let normalised = accessor.normalized();
+        let mut out = Vec::with_capacity(accessor.count() * width);
+        for element in bytes {
+            for c in 0..width {
+                let b = &element[c * size..(c + 1) * size];
+                let v = match accessor.data_type() {
+                    DataType::F32 => f32::from_le_bytes([b[0], b[1], b[2], b[3]]),
+                    DataType::U8 if normalised => f32::from(b[0]) / 255.0,
+                    DataType::I8 if normalised => (f32::from(b[0] as i8) / 127.0).max(-1.0),
+                    DataType::U16 if normalised => {
+                        f32::from(u16::from_le_bytes([b[0], b[1]])) / 65535.0
+                    }
+                    DataType::I16 if normalised => {
+                        (f32::from(i16::from_le_bytes([b[0], b[1]])) / 32767.0).max(-1.0)
+                    }
+                    other => {
+                        return Err(self.err(
+                            place,
+                            format!("has component type {other:?}, expected floats"),
+                        ))
+                    }
+                };
+                if !v.is_finite() {
+                    return Err(self.err(
+                        place,
+                        format!("element {} is not finite ({v})", out.len() / width),
+                    ));
+                }
+                out.push(v);
+            }
+        }
+        Ok(out)
+    }
+
+    /// The accessor's elements as unsigned integers.
+    fn integers(
+        &self,
+        place: &str,
+        accessor: &gltf::Accessor,
+        width: usize,
+    ) -> Result<Vec<u32>, ModelError> {
+        let bytes = self.elements(place, accessor, width)?;
+        let size = accessor.data_type().size();
+        let mut out = Vec::with_capacity(accessor.count() * width);
+        for element in bytes {
+            for c in 0..width {
+                let b = &element[c * size..(c + 1) * size];
+                out.push(match accessor.data_type() {
+                    DataType::U8 => u32::from(b[0]),
+                    DataType::U16 => u32::from(u16::from_le_bytes([b[0], b[1]])),
+                    DataType::U32 => u32::from_le_bytes([b[0], b[1], b[2], b[3]]),
+                    other => {
+                        return Err(self.err(
+                            place,
+                            format!("has component type {other:?}, expected integers"),
+                        ))
+                    }
+                });
+            }
+        }
+        Ok(out)
+    }
+
+    /// Each element's bytes, after checking the accessor's whole range is inside its view and
+    /// the view inside its buffer.
+    fn elements<'b>(
+        &'b self,
+        place: &str,
+        accessor: &gltf::Accessor,
+        width: usize,
+    ) -> Result<impl Iterator<Item = &'b [u8]> + 'b, ModelError> {
+        if accessor.dimensions().multiplicity() != width {
+            return Err(self.err(
+                place,
+                format!(
+                    "has {:?} elements, expected {width} components",
+                    accessor.dimensions()
+                ),
+            ));
+        }
+        if accessor.sparse().is_some() {
+            return Err(self.err(place, "is a sparse accessor (not supported)"));
+        }
+        let view = accessor
+            .view()
+            .ok_or_else(|| self.err(place, "has no buffer view (not supported)"))?;
+        let buffer = &self.buffers[view.buffer().index()];
+        let element = accessor.size();
+        let stride = view.stride().unwrap_or(element);
+        let count = accessor.count();
+        let view_end = view.offset().checked_add(view.length());
+        if view_end.is_none_or(|end| end > buffer.len()) {
+            return Err(self.err(
+                place,
+                format!(
+                    "its buffer view (bytes {}..{}) runs past the end of buffer {} ({} bytes)",
+                    view.offset(),
+                    view.offset().saturating_add(view.length()),
+                    view.buffer().index(),
+                    buffer.len()
+                ),
+            ));
+        }
+        let needed = match count {
+            0 => Some(0),
+            n => (n - 1)
+                .checked_mul(stride)
+                .and_then(|s| s.checked_add(element))
+                .and_then(|s| s.checked_add(accessor.offset())),
+        };
+        if needed.is_none_or(|n| n > view.length()) || stride < element {
+            return Err(self.err(
+                place,
+                format!(
+                    "{count} elements of {element} bytes (stride {stride}, offset {}) do not fit its \
+                     buffer view of {} bytes",
+                    accessor.offset(),
+                    view.length()
+                ),
+            ));
+        }
+        let start = view.offset() + accessor.offset();
+        Ok((0..count).map(move |i| &buffer[start + i * stride..start + i * stride + element]))
+    }
+
+    fn skin(&self, skin: &gltf::Skin) -> Result<Skin, ModelError> {
+        let place = format!("skins[{}]", skin.index());
+        let joints: Vec<usize> = skin.joints().map(|j| j.index()).collect();
+        if joints.is_empty() || joints.len() > MAX_JOINTS {
+            return Err(self.err(
+                &place,
+                format!(
+                    "has {} joints; the skinning shaders take 1 to {MAX_JOINTS}",
+                    joints.len()
+                ),
+            ));
+        }
+        let inverse_bind = match skin.inverse_bind_matrices() {
+            Some(accessor) => {
+                let values = self.floats(&format!("{place}.inverseBindMatrices"), &accessor, 16)?;
+                if values.len() != 16 * joints.len() {
+                    return Err(self.err(
+                        &place,
+                        format!(
+                            "has {} joints and {} inverse bind matrices",
+                            joints.len(),
+                            values.len() / 16
+                        ),
+                    ));
+                }
+                values.chunks_exact(16).map(Mat4::from_cols_slice).collect()
+            }
+            None => vec![Mat4::IDENTITY; joints.len()],
+        };
+        Ok(Skin {
+            name: skin
+                .name()
+                .map_or_else(|| format!("skin {}", skin.index()), str::to_owned),
+            joints,
+            inverse_bind,
+        })
+    }
+
+    fn primitive(
+        &self,
+        mesh: &gltf::Mesh,
+        primitive: &gltf::Primitive,
+        node: usize,
+        skin: Option<usize>,
+        skins: &[Skin],
+    ) -> Result<ModelMesh, ModelError> {
+        let place = format!("meshes[{}].primitives[{}]", mesh.index(), primitive.index());
+        let at = |what: &str| format!("{place} {what}");
+        if primitive.mode() != gltf::mesh::Mode::Triangles {
+            return Err(self.err(
+                &place,
+                format!(
+                    "is {:?}; only triangle lists are supported",
+                    primitive.mode()
+                ),
+            ));
+        }
+        let positions_accessor = primitive
+            .get(&gltf::Semantic::Positions)
+            .ok_or_else(|| self.err(&place, "has no POSITION"))?;
+        let positions: Vec<Vec3> = self
+            .floats(&at("POSITION"), &positions_accessor, 3)?
+            .chunks_exact(3)
+            .map(Vec3::from_slice)
+            .collect();
+        let n = positions.len();
+        let indices = match primitive.indices() {
+            Some(a) => self.integers(&at("indices"), &a, 1)?,
+            None => (0..n as u32).collect(),
+        };
+        if indices.len() % 3 != 0 {
+            return Err(self.err(
+                &at("indices"),
+                format!("{} indices are not whole triangles", indices.len()),
+            ));
+        }
+        if let Some((i, v)) = indices.iter().enumerate().find(|(_, &v)| v as usize >= n) {
+            return Err(self.err(
+                &at("indices"),
+                format!("index {i} is {v}, and there are {n} vertices"),
+            ));
+        }
+        let per_vertex = |what: &str, len: usize| match len == n {
+            true => Ok(()),
+            false => Err(self.err(&at(what), format!("has {len} elements for {n} vertices"))),
+        };
+        let normals = match primitive.get(&gltf::Semantic::Normals) {
+            Some(a) => {
+                let v: Vec<Vec3> = self
+                    .floats(&at("NORMAL"), &a, 3)?
+                    .chunks_exact(3)
+                    .map(|c| Vec3::from_slice(c).normalize_or(Vec3::Y))
+                    .collect();
+                per_vertex("NORMAL", v.len())?;
+                v
+            }
+            None => face_normals(&positions, &indices),
+        };
+        let uvs = match primitive.get(&gltf::Semantic::TexCoords(0)) {
+            Some(a) => {
+                let v: Vec<Vec2> = self
+                    .floats(&at("TEXCOORD_0"), &a, 2)?
+                    .chunks_exact(2)
+                    .map(Vec2::from_slice)
+                    .collect();
+                per_vertex("TEXCOORD_0", v.len())?;
+                Some(v)
+            }
+            None => None,
+        };
+        let colors = match primitive.get(&gltf::Semantic::Colors(0)) {
+            Some(a) => {
+                let width = a.dimensions().multiplicity();
+                let raw = self.floats(&at("COLOR_0"), &a, width)?;
+                let v: Vec<Vec4> = raw
+                    .chunks_exact(width)
+                    .map(|c| match c {
+                        [r, g, b] => Vec4::new(*r, *g, *b, 1.0),
+                        _ => Vec4::from_slice(c),
+                    })
+                    .collect();
+                per_vertex("COLOR_0", v.len())?;
+                Some(v)
+            }
+            None => None,
+        };
+        let skinning = match (primitive.get(&gltf::Semantic::Joints(0)), skin) {
+            (None, _) => None,
+            (Some(_), None) => {
+                return Err(self.err(
+                    &place,
+                    format!("has JOINTS_0, and node {node} that draws it has no skin"),
+                ))
+            }
+            (Some(joints_accessor), Some(skin)) => {
+                let weights_accessor = primitive
+                    .get(&gltf::Semantic::Weights(0))
+                    .ok_or_else(|| self.err(&place, "has JOINTS_0 and no WEIGHTS_0"))?;
+                let joints = self.integers(&at("JOINTS_0"), &joints_accessor, 4)?;
+                let weights = self.floats(&at("WEIGHTS_0"), &weights_accessor, 4)?;
+                per_vertex("JOINTS_0", joints.len() / 4)?;
+                per_vertex("WEIGHTS_0", weights.len() / 4)?;
+                Some(self.skinning(&place, skin, &skins[skin], &joints, &weights)?)
+            }
+        };
+        Ok(ModelMesh {
+            name: format!("{} #{}", mesh.name().unwrap_or("mesh"), primitive.index()),
+            positions,
+            normals,
+            uvs,
+            colors,
+            indices,
+            skinning,
+            node,
+        })
+    }
+
+    fn skinning(
+        &self,
+        place: &str,
+        index: usize,
+        skin: &Skin,
+        joints: &[u32],
+        weights: &[f32],
+    ) -> Result<Skinning, ModelError> {
+        let mut out = Skinning {
+            skin: index,
+            joints: Vec::with_capacity(joints.len() / 4),
+            weights: Vec::with_capacity(joints.len() / 4),
+        };
+        for (v, (j, w)) in joints
+            .chunks_exact(4)
+            .zip(weights.chunks_exact(4))
+            .enumerate()
+        {
+            let sum: f32 = w.iter().sum();
+            if w.iter().any(|&x| x < 0.0) || sum <= 1e-6 {
+                return Err(self.err(
+                    &format!("{place} WEIGHTS_0"),
+                    format!("vertex {v}'s weights {w:?} sum to {sum}: a vertex needs a joint"),
+                ));
+            }
+            let mut slots = [0u16; 4];
+            for (k, (&joint, &weight)) in j.iter().zip(w).enumerate() {
+                if weight > 0.0 && joint as usize >= skin.joints.len() {
+                    return Err(self.err(
+                        &format!("{place} JOINTS_0"),
+                        format!(
+                            "vertex {v} uses joint {joint}, and skin {index} has {}",
+                            skin.joints.len()
+                        ),
+                    ));
+                }
+                slots[k] = if weight > 0.0 { joint as u16 } else { 0 };
+            }
+            out.joints.push(slots);
+            out.weights
+                .push([w[0] / sum, w[1] / sum, w[2] / sum, w[3] / sum]);
+        }
+        Ok(out)
+    }
+
+    fn clip(&self, animation: &gltf::Animation) -> Result<Clip, ModelError> {
+        let name = animation
+            .name()
+            .map_or_else(|| format!("animation {}", animation.index()), str::to_owned);
+        let mut channels = Vec::new();
+        let mut duration = 0.0f32;
+        for channel in animation.channels() {
+            let place = format!(
+                "animations[{}].channels[{}]",
+                animation.index(),
+                channel.index()
+            );
+            let property = match channel.target().property() {
+                gltf::animation::Property::Translation => Property::Translation,
+                gltf::animation::Property::Rotation => Property::Rotation,
+                gltf::animation::Property::Scale => Property::Scale,
+                // Morph targets are not supported: their channels are skipped.
+                gltf::animation::Property::MorphTargetWeights => continue,
+            };
+            let sampler = channel.sampler();
+            let interpolation = match sampler.interpolation() {
+                gltf::animation::Interpolation::Linear => Interpolation::Linear,
+                gltf::animation::Interpolation::Step => Interpolation::Step,
+                gltf::animation::Interpolation::CubicSpline => Interpolation::CubicSpline,
+            };
+            let times = self.floats(&format!("{place} input"), &sampler.input(), 1)?;
+            if times.is_empty() || times.windows(2).any(|w| w[1] <= w[0]) || times[0] < 0.0 {
+                return Err(self.err(&place, "its key times must be non-negative and increasing"));
+            }
+            let width = if property == Property::Rotation { 4 } else { 3 };
+            let raw = self.floats(&format!("{place} output"), &sampler.output(), width)?;
+            let per_key = if interpolation == Interpolation::CubicSpline {
+                3
+            } else {
+                1
+            };
+            if raw.len() != times.len() * per_key * width {
+                return Err(self.err(
+                    &place,
+                    format!(
+                        "has {} keys and {} values ({per_key} per key expected)",
+                        times.len(),
+                        raw.len() / width
+                    ),
+                ));
+            }
+            let values = raw
+                .chunks_exact(width)
+                .map(|c| match c {
+                    [x, y, z] => Vec4::new(*x, *y, *z, 0.0),
+                    _ => Vec4::from_slice(c),
+                })
+                .collect();
+            duration = duration.max(times[times.len() - 1]);
+            channels.push(Channel {
+                node: channel.target().node().index(),
+                property,
+                interpolation,
+                times,
+                values,
+            });
+        }
+        Ok(Clip {
+            name,
+            duration,
+            channels,
+        })
+    }
+}
+
+/// Area-weighted vertex normals from the faces, for meshes without NORMAL.
+fn face_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
+    let mut normals = vec![Vec3::ZERO; positions.len()];
+    for t in indices.chunks_exact(3) {
+        let [a, b, c] = [t[0], t[1], t[2]].map(|i| i as usize);
+        let n = (positions[b] - positions[a]).cross(positions[c] - positions[a]);
+        for i in [a, b, c] {
+            normals[i] += n;
+        }
+    }
+    normals.iter().map(|n| n.normalize_or(Vec3::Y)).collect()
+}

@@ -1,0 +1,43 @@
+//! `wobble assets` (writes the project's generated models) and `wobble model` (loads one and
+//! says what is in it).
+
+use crate::model::{character, load_model_file};
+use std::path::Path;
+
+/// Writes every generated model into `dir` (the repository's `assets/models` by default).
+pub fn write_assets(dir: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let name = Path::new(character::CHARACTER_PATH)
+        .file_name()
+        .ok_or("the character path has no file name")?;
+    let path = dir.join(name);
+    let bytes = character::character_glb();
+    std::fs::write(&path, &bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+    println!("wrote {} ({} bytes)", path.display(), bytes.len());
+    Ok(())
+}
+
+/// Loads `path` and prints its meshes, skins and clips, and how long loading took.
+pub fn describe(path: &Path) -> Result<(), String> {
+    let start = std::time::Instant::now();
+    let model = load_model_file(path).map_err(|e| e.to_string())?;
+    let ms = start.elapsed().as_secs_f64() * 1000.0;
+    let vertices: usize = model.meshes.iter().map(|m| m.positions.len()).sum();
+    let triangles: usize = model.meshes.iter().map(|m| m.indices.len() / 3).sum();
+    println!(
+        "{}: {} meshes ({vertices} vertices, {triangles} triangles), {} nodes, {} skins ({} joints), \
+         clips: {}; loaded in {ms:.2} ms",
+        model.source,
+        model.meshes.len(),
+        model.nodes.len(),
+        model.skins.len(),
+        model.skins.iter().map(|s| s.joints.len()).sum::<usize>(),
+        model
+            .clips
+            .iter()
+            .map(|c| format!("{} ({:.2} s)", c.name, c.duration))
+            .collect::<Vec<_>>()
+            .join(", "),
+    );
+    Ok(())
+}
