@@ -31,3 +31,8 @@ fn fs_main(s: SurfaceOut) -> @location(0) vec4<f32> {
 fn vs_deform(v: DeformVertexIn, inst: InstanceIn) -> SurfaceOut {
     return deform_surface_vertex(v, inst);
 }
+
+@vertex
+fn vs_skinned(v: SkinVertexIn) -> SurfaceOut {
+    return skinned_surface_vertex(v);
+}

@@ -134,3 +134,63 @@ fn deform_surface_vertex(v: DeformVertexIn, inst: InstanceIn) -> SurfaceOut {
     out.material = inst.material;
     return out;
 }
+
+// Mirrors GpuSkin in src/render/skinned.rs: one character's colour and joint matrices (world
+// from bind pose).
+struct Skin {
+    albedo: vec4<f32>,
+    material: vec4<f32>,
+    joints: array<mat4x4<f32>, 32>,
+};
+
+@group(2) @binding(0) var<uniform> skin: Skin;
+
+// Mirrors SkinVertex in src/render/skinned.rs: a corner of a skinned triangle carries all three
+// corners (bind pose, joints, weights), in the same order in each of the three.
+struct SkinVertexIn {
+    @location(0) a: vec3<f32>,
+    @location(1) b: vec3<f32>,
+    @location(2) c: vec3<f32>,
+    @location(3) joints_a: vec4<u32>,
+    @location(4) joints_b: vec4<u32>,
+    @location(5) joints_c: vec4<u32>,
+    @location(6) weights_a: vec4<f32>,
+    @location(7) weights_b: vec4<f32>,
+    @location(8) weights_c: vec4<f32>,
+    @location(9) color: vec4<f32>,
+    @location(10) corner: u32,
+};
+
+// Linear blend skinning, as the CPU reference `model::skin_vertices` does it.
+fn skin_point(p: vec3<f32>, j: vec4<u32>, w: vec4<f32>) -> vec3<f32> {
+    let m = skin.joints[j.x] * w.x + skin.joints[j.y] * w.y + skin.joints[j.z] * w.z +
+        skin.joints[j.w] * w.w;
+    return (m * vec4<f32>(p, 1.0)).xyz;
+}
+
+struct SkinnedCorner {
+    world: vec3<f32>,
+    // Of the skinned triangle (not unit): the same bits in all three of its corners.
+    face_normal: vec3<f32>,
+};
+
+fn skinned_corner(v: SkinVertexIn) -> SkinnedCorner {
+    let a = skin_point(v.a, v.joints_a, v.weights_a);
+    let b = skin_point(v.b, v.joints_b, v.weights_b);
+    let c = skin_point(v.c, v.joints_c, v.weights_c);
+    var out: SkinnedCorner;
+    out.face_normal = cross(b - a, c - a);
+    out.world = select(select(c, b, v.corner == 1u), a, v.corner == 0u);
+    return out;
+}
+
+fn skinned_surface_vertex(v: SkinVertexIn) -> SurfaceOut {
+    let s = skinned_corner(v);
+    var out: SurfaceOut;
+    out.clip = globals.clip_from_world * vec4<f32>(s.world, 1.0);
+    out.world_pos = s.world;
+    out.world_normal = s.face_normal;
+    out.albedo = v.color.rgb * skin.albedo.rgb;
+    out.material = skin.material;
+    return out;
+}

@@ -11,3 +11,8 @@ fn vs_main(v: VertexIn, inst: InstanceIn) -> @builtin(position) vec4<f32> {
 fn vs_deform(v: DeformVertexIn, inst: InstanceIn) -> @builtin(position) vec4<f32> {
     return caster_clip_from_world * vec4<f32>(v.position, 1.0);
 }
+
+@vertex
+fn vs_skinned(v: SkinVertexIn) -> @builtin(position) vec4<f32> {
+    return caster_clip_from_world * vec4<f32>(skinned_corner(v).world, 1.0);
+}

@@ -34,6 +34,13 @@ fn vs_deform(v: DeformVertexIn, inst: InstanceIn) -> @builtin(position) @invaria
     return extrude(v.position, cross(v.next - v.position, v.prev - v.position), offset);
 }
 
+// Skinned characters: the corner skins its whole triangle for the face normal.
+@vertex
+fn vs_skinned(v: SkinVertexIn) -> @builtin(position) @invariant vec4<f32> {
+    let s = skinned_corner(v);
+    return extrude(s.world, s.face_normal, 0.0);
+}
+
 // The volume pass writes only the stencil (the colour write mask is empty).
 @fragment
 fn fs_main() -> @location(0) vec4<f32> {

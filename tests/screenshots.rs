@@ -111,10 +111,17 @@ fn level_terrain_walls_and_bodies_resting_on_them() {
 }
 
 #[test]
+fn characters_in_three_poses_cast_volumes_on_the_ground_and_the_wall() {
+    // Idle, mid-stride and mid-jump, skinned on the GPU in every pass; the sun puts their
+    // shadows on the ground and up the wall, the point light on the wall behind them.
+    check("characters", "characters", 1, (400, 240), STRICT);
+}
+
+#[test]
 fn shadow_maps_and_shadow_volumes_agree_on_the_same_scenes() {
     // The sun's orthographic map and a point light's six faces against the volumes: the same
     // shadows, differing only along their edges (filtered and texel-bound in the maps).
-    for (scene, steps) in [("two-lights", 0), ("jelly", 120)] {
+    for (scene, steps) in [("two-lights", 0), ("jelly", 120), ("characters", 1)] {
         let name = format!("{scene}-maps");
         let size = (320, 180);
         let maps = check_mode(&name, scene, steps, size, STRICT, ShadowMode::Maps);

@@ -1,6 +1,7 @@
 //! Extraction: a CPU snapshot of what one frame draws, copied out of the game state.
 //! The renderer reads only this; it never sees the simulation.
 
+mod characters;
 mod gpu;
 mod overlays;
 
@@ -169,8 +170,35 @@ pub struct ExtractedFrame {
     pub terrain: Option<ExtractedTerrain>,
     /// Debug overlay lines, two vertices each (empty unless an overlay is on).
     pub lines: Vec<LineVertex>,
+    /// Skinned characters to draw.
+    pub characters: Vec<ExtractedCharacter>,
+    /// Every character's joint matrices (world from bind pose), one after another.
+    pub joint_matrices: Vec<Mat4>,
     /// Per-vertex normals the normals overlay reuses between frames.
     normal_scratch: Vec<Vec3>,
+    /// Per character: the pose buffers its sampling reuses between frames.
+    pose_scratch: Vec<characters::PoseScratch>,
+}
+
+/// A skinned character: which mesh of which model, and this frame's joint matrices. The GPU
+/// skins it in every pass; the renderer builds its buffers once per key.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExtractedCharacter {
+    /// Stable identity across frames.
+    pub key: usize,
+    /// The model (shared, not copied).
+    pub model: Arc<crate::model::Model>,
+    /// Which of its meshes (a skinned one).
+    pub mesh: usize,
+    /// Its joint matrices in `ExtractedFrame::joint_matrices`, world-space: world from model
+    /// times the joint's global transform times its inverse bind matrix.
+    pub joints: Range<usize>,
+    /// Multiplies the vertex colours (linear).
+    pub albedo: Vec3,
+    /// Specular strength.
+    pub specular: f32,
+    /// World bounding sphere of the posed mesh, for culling.
+    pub bounds: (Vec3, f32),
 }
 
 /// Heightfield terrain: static, so the renderer builds its mesh once per grid it is given.
@@ -231,7 +259,10 @@ impl Default for ExtractedFrame {
             deform_positions: Vec::new(),
             terrain: None,
             lines: Vec::new(),
+            characters: Vec::new(),
+            joint_matrices: Vec::new(),
             normal_scratch: Vec::new(),
+            pose_scratch: Vec::new(),
         }
     }
 }
@@ -363,6 +394,7 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
     }
     extract_player(game, out);
     extract_deformables(game, out);
+    characters::extract_characters(game, out);
 }
 
 /// The player: a capsule with a nose that shows where it faces.

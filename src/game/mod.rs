@@ -3,6 +3,7 @@
 mod balls;
 mod bodies;
 mod camera;
+pub mod characters;
 pub mod dropper;
 mod input;
 mod interact;
@@ -63,6 +64,8 @@ pub struct Game {
     thrown: Vec<crate::physics::world::BodyHandle>,
     /// Jelly cubes the dropper has added.
     dropped: u32,
+    /// Animated characters.
+    pub characters: Vec<characters::Character>,
 }
 
 impl Game {
@@ -99,7 +102,9 @@ impl Game {
             _ => CameraRig::Orbit(OrbitCamera::from_desc(cam)),
         };
         let initial = scene.dropper.as_ref().map_or(0, |d| d.initial);
+        let characters = characters::add_characters(&scene);
         let mut game = Self {
+            characters,
             scene,
             world,
             balls,
@@ -180,6 +185,9 @@ impl Game {
         if let Some(p) = &mut self.player {
             let look = self.camera.target() - self.camera.eye();
             p.control(&self.held, Vec2::new(look.x, look.z), &mut self.world, dt);
+        }
+        for c in &mut self.characters {
+            c.step(dt);
         }
         if let Err(e) = self.world.step(dt) {
             // Only an absurd step fails (the clock never makes one); keep running, never crash.
@@ -287,6 +295,9 @@ impl Game {
         }
         if let CameraRig::Spring(c) = &self.camera {
             h = hash_vec3s(h, [&c.pos, &c.vel]);
+        }
+        for c in &self.characters {
+            h = hash_vec3s(h, [&Vec3::new(c.time, c.speed, c.clip as f32)]);
         }
         h
     }

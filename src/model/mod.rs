@@ -10,6 +10,7 @@
 //! accessors, and meshes that are not triangle lists, are refused with an error.
 
 mod anim;
+mod builtin;
 pub mod character;
 mod error;
 pub mod glb;
@@ -17,6 +18,7 @@ mod load;
 mod skin;
 
 pub use anim::{Pose, Trs};
+pub use builtin::{builtin_model, BUILTIN_MODELS};
 pub use error::ModelError;
 pub use load::{load_model, load_model_file, NO_RESOURCES};
 pub use skin::{skin_vertices, SkinScratch};

@@ -4,7 +4,7 @@ use super::{Model, ModelMesh, Pose};
 use glam::{Mat4, Vec3};
 
 /// Buffers one character reuses every frame, so posing it allocates nothing.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct SkinScratch {
     /// Every node's model-space transform.
     pub globals: Vec<Mat4>,

@@ -16,6 +16,9 @@ mod shaders;
 pub mod shadow_map;
 mod shadow_map_gpu;
 pub mod shadow_volume;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod skin_probe;
+pub mod skinned;
 mod targets;
 mod terrain;
 mod timer;

@@ -4,6 +4,7 @@
 use super::deform::DeformVertex;
 use super::mesh::GpuVertex;
 use super::shaders;
+use super::skinned::SkinVertex;
 use super::targets::{DEPTH_FORMAT, HDR_FORMAT};
 use crate::extract::GpuInstance;
 
@@ -25,6 +26,34 @@ pub struct Pipelines {
     pub deform_volume: wgpu::RenderPipeline,
     /// Deforming bodies' light pass.
     pub deform_light: wgpu::RenderPipeline,
+    /// The same three for skinned characters (skinned in the vertex shader).
+    pub skinned_ambient: wgpu::RenderPipeline,
+    /// Skinned characters' shadow volumes.
+    pub skinned_volume: wgpu::RenderPipeline,
+    /// Skinned characters' light pass.
+    pub skinned_light: wgpu::RenderPipeline,
+}
+
+/// Which vertex format (and vertex entry point) a scene pipeline draws.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VertexKind {
+    /// Static meshes with the instance buffer (`vs_main`).
+    Static,
+    /// Deforming bodies' corners with the instance buffer (`vs_deform`).
+    Deform,
+    /// Skinned corners, their character in bind group 2 (`vs_skinned`).
+    Skinned,
+}
+
+impl VertexKind {
+    /// The vertex shader entry point.
+    pub fn entry_point(self) -> &'static str {
+        match self {
+            Self::Static => "vs_main",
+            Self::Deform => "vs_deform",
+            Self::Skinned => "vs_skinned",
+        }
+    }
 }
 
 const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 2] =
@@ -37,10 +66,25 @@ const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 9] = wgpu::vertex_attr_array!
 const DEFORM_ATTRIBUTES: [wgpu::VertexAttribute; 4] =
     wgpu::vertex_attr_array![11 => Float32x3, 12 => Float32x3, 13 => Float32x3, 14 => Float32x3];
 
-pub(super) fn vertex_buffers(deform: bool) -> [Option<wgpu::VertexBufferLayout<'static>>; 2] {
-    let (stride, attributes): (usize, &'static [wgpu::VertexAttribute]) = match deform {
-        false => (std::mem::size_of::<GpuVertex>(), &VERTEX_ATTRIBUTES),
-        true => (std::mem::size_of::<DeformVertex>(), &DEFORM_ATTRIBUTES),
+pub(crate) const SKIN_ATTRIBUTES: [wgpu::VertexAttribute; 11] = wgpu::vertex_attr_array![
+    0 => Float32x3, 1 => Float32x3, 2 => Float32x3,
+    3 => Uint16x4, 4 => Uint16x4, 5 => Uint16x4,
+    6 => Float32x4, 7 => Float32x4, 8 => Float32x4,
+    9 => Float32x4, 10 => Uint32
+];
+
+/// The skinned corners alone (skinned pipelines take no instance buffer).
+pub(crate) const SKIN_BUFFER: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
+    array_stride: std::mem::size_of::<SkinVertex>() as u64,
+    step_mode: wgpu::VertexStepMode::Vertex,
+    attributes: &SKIN_ATTRIBUTES,
+};
+
+pub(super) fn vertex_buffers(kind: VertexKind) -> [Option<wgpu::VertexBufferLayout<'static>>; 2] {
+    let (stride, attributes): (usize, &'static [wgpu::VertexAttribute]) = match kind {
+        VertexKind::Static => (std::mem::size_of::<GpuVertex>(), &VERTEX_ATTRIBUTES),
+        VertexKind::Deform => (std::mem::size_of::<DeformVertex>(), &DEFORM_ATTRIBUTES),
+        VertexKind::Skinned => return [Some(SKIN_BUFFER), None],
     };
     [
         Some(wgpu::VertexBufferLayout {
@@ -77,7 +121,7 @@ const UNSHADOWED: wgpu::StencilFaceState = wgpu::StencilFaceState {
 #[derive(Clone)]
 struct SceneDesc<'a> {
     label: &'a str,
-    deform: bool,
+    vertex: VertexKind,
     module: &'a wgpu::ShaderModule,
     layout: &'a wgpu::PipelineLayout,
     depth_write: bool,
@@ -98,14 +142,14 @@ pub(super) fn scene_multisample(samples: u32) -> wgpu::MultisampleState {
 }
 
 fn scene_pipeline(device: &wgpu::Device, d: SceneDesc<'_>) -> wgpu::RenderPipeline {
-    let buffers = vertex_buffers(d.deform);
+    let buffers = vertex_buffers(d.vertex);
     let targets = [d.color];
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(d.label),
         layout: Some(d.layout),
         vertex: wgpu::VertexState {
             module: d.module,
-            entry_point: Some(if d.deform { "vs_deform" } else { "vs_main" }),
+            entry_point: Some(d.vertex.entry_point()),
             compilation_options: Default::default(),
             buffers: &buffers,
         },
@@ -139,6 +183,7 @@ impl Pipelines {
         device: &wgpu::Device,
         scene_layout: &wgpu::BindGroupLayout,
         shadow_lookup_layout: &wgpu::BindGroupLayout,
+        skin_layout: &wgpu::BindGroupLayout,
         tonemap_layout: &wgpu::BindGroupLayout,
         output_format: wgpu::TextureFormat,
         samples: u32,
@@ -157,6 +202,21 @@ impl Pipelines {
             bind_group_layouts: &[Some(scene_layout), Some(shadow_lookup_layout)],
             immediate_size: 0,
         });
+        // Skinned characters bind their joints as group 2 (group 1 is the light pass's maps).
+        let skinned_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("skinned"),
+            bind_group_layouts: &[Some(scene_layout), None, Some(skin_layout)],
+            immediate_size: 0,
+        });
+        let skinned_lit_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("skinned lit"),
+            bind_group_layouts: &[
+                Some(scene_layout),
+                Some(shadow_lookup_layout),
+                Some(skin_layout),
+            ],
+            immediate_size: 0,
+        });
         let hdr_target = |blend| {
             Some(wgpu::ColorTargetState {
                 format: HDR_FORMAT,
@@ -167,7 +227,7 @@ impl Pipelines {
         let ambient_module = shaders::scene_module(device, "ambient.wgsl", shaders::AMBIENT);
         let ambient_desc = SceneDesc {
             label: "ambient",
-            deform: false,
+            vertex: VertexKind::Static,
             module: &ambient_module,
             layout: &layout,
             depth_write: true,
@@ -182,7 +242,7 @@ impl Pipelines {
             shaders::scene_module(device, "shadow_volume.wgsl", shaders::SHADOW_VOLUME);
         let volume_desc = SceneDesc {
             label: "shadow volumes",
-            deform: false,
+            vertex: VertexKind::Static,
             module: &volume_module,
             layout: &layout,
             depth_write: false,
@@ -215,7 +275,7 @@ impl Pipelines {
         };
         let light_desc = SceneDesc {
             label: "light",
-            deform: false,
+            vertex: VertexKind::Static,
             module: &light_module,
             layout: &lit_layout,
             depth_write: false,
@@ -231,22 +291,43 @@ impl Pipelines {
             color: hdr_target(Some(additive)),
             samples,
         };
-        let both = |d: SceneDesc<'_>, deform_label: &str| {
+        let all = |d: SceneDesc<'_>, labels: [&str; 2], skinned_layout: &wgpu::PipelineLayout| {
             (
                 scene_pipeline(device, d.clone()),
                 scene_pipeline(
                     device,
                     SceneDesc {
-                        label: deform_label,
-                        deform: true,
+                        label: labels[0],
+                        vertex: VertexKind::Deform,
+                        ..d.clone()
+                    },
+                ),
+                scene_pipeline(
+                    device,
+                    SceneDesc {
+                        label: labels[1],
+                        vertex: VertexKind::Skinned,
+                        layout: skinned_layout,
                         ..d
                     },
                 ),
             )
         };
-        let (ambient, deform_ambient) = both(ambient_desc, "deform ambient");
-        let (volume, deform_volume) = both(volume_desc, "deform shadow volumes");
-        let (light, deform_light) = both(light_desc, "deform light");
+        let (ambient, deform_ambient, skinned_ambient) = all(
+            ambient_desc,
+            ["deform ambient", "skinned ambient"],
+            &skinned_layout,
+        );
+        let (volume, deform_volume, skinned_volume) = all(
+            volume_desc,
+            ["deform shadow volumes", "skinned shadow volumes"],
+            &skinned_layout,
+        );
+        let (light, deform_light, skinned_light) = all(
+            light_desc,
+            ["deform light", "skinned light"],
+            &skinned_lit_layout,
+        );
         let tonemap = tonemap_pipeline(device, tonemap_layout, output_format);
         let sky = sky_pipeline(device, &layout, samples);
         Self {
@@ -258,6 +339,9 @@ impl Pipelines {
             deform_ambient,
             deform_volume,
             deform_light,
+            skinned_ambient,
+            skinned_volume,
+            skinned_light,
         }
     }
 }
@@ -391,6 +475,8 @@ mod layout_tests {
         assert_eq!(end(&VERTEX_ATTRIBUTES), 24);
         assert_eq!(std::mem::size_of::<DeformVertex>(), 48);
         assert_eq!(end(&DEFORM_ATTRIBUTES), 48);
+        assert_eq!(std::mem::size_of::<SkinVertex>(), 132);
+        assert_eq!(end(&SKIN_ATTRIBUTES), 132);
         assert_eq!(
             end(&INSTANCE_ATTRIBUTES) as usize,
             std::mem::size_of::<GpuInstance>()

@@ -9,6 +9,7 @@ use super::passes::{FramePass, PassStats};
 use super::pipelines::Pipelines;
 use super::shadow_map::{ShadowMode, MAX_SHADOW_MATRICES};
 use super::shadow_map_gpu::ShadowMapGpu;
+use super::skinned::SkinGpu;
 use super::targets::{FrameTargets, SAMPLES};
 use super::terrain::GpuTerrain;
 use super::timer::PassTimer;
@@ -20,6 +21,7 @@ use std::ops::Range;
 use std::sync::Arc;
 
 mod maps;
+mod skinned;
 
 /// Exposure curve shared with `tone_map` in `shaders/tonemap.wgsl`.
 pub fn tone_map(c: Vec3) -> Vec3 {
@@ -59,6 +61,11 @@ pub struct Renderer {
     deform: Vec<Option<DeformGpu>>,
     /// This frame's deforming bodies: (key, instance index).
     deform_draws: Vec<(usize, u32)>,
+    /// Per skinned character (by its key): buffers built on first sight.
+    skinned: Vec<Option<SkinGpu>>,
+    /// This frame's characters (keys).
+    skinned_draws: Vec<usize>,
+    skin_layout: wgpu::BindGroupLayout,
     /// The terrain's mesh, built when a frame first brings its grid.
     terrain: Option<GpuTerrain>,
     /// This frame's terrain instance, if it has terrain.
@@ -160,12 +167,14 @@ impl Renderer {
                 count: None,
             }],
         });
-        let maps = ShadowMapGpu::new(device, &scene_layout);
+        let skin_layout = super::skinned::skin_layout(device);
+        let maps = ShadowMapGpu::new(device, &scene_layout, &skin_layout);
         let lines = LineGpu::new(device, &scene_layout, samples);
         let pipelines = Pipelines::new(
             device,
             &scene_layout,
             &maps.lookup_layout,
+            &skin_layout,
             &tonemap_layout,
             output_format,
             samples,
@@ -190,6 +199,9 @@ impl Renderer {
             stats: PassStats::default(),
             deform: Vec::new(),
             deform_draws: Vec::new(),
+            skinned: Vec::new(),
+            skinned_draws: Vec::new(),
+            skin_layout,
             terrain: None,
             terrain_draw: None,
             shadow_mode: ShadowMode::default(),
@@ -405,6 +417,7 @@ impl Renderer {
                 self.stats.surface_draws += 1;
             }
         }
+        self.draw_skinned_surfaces(pass, lit);
     }
 
     fn light_pass(
@@ -476,6 +489,7 @@ impl Renderer {
                 self.stats.volumes_culled += 1;
             }
         }
+        self.draw_skinned_volumes(pass, frustum, light);
     }
 
     /// Debug lines over the scene, then the samples resolved to one per pixel.
@@ -572,6 +586,7 @@ impl Renderer {
             instances.all = start..self.instance_scratch.len() as u32;
         }
         self.upload_deformables(device, queue, frame);
+        self.upload_characters(device, queue, frame);
         self.lines.upload(device, queue, &frame.lines);
         self.upload_terrain(device, frame);
         if self.instance_scratch.len() > self.instance_capacity {

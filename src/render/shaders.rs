@@ -15,6 +15,9 @@ pub const SHADOW_MAP: &str = include_str!("../../shaders/shadow_map.wgsl");
 pub const SKY: &str = include_str!("../../shaders/sky.wgsl");
 /// Debug overlay lines.
 pub const LINES: &str = include_str!("../../shaders/lines.wgsl");
+/// The skinning readback of the tests (native only).
+#[cfg(not(target_arch = "wasm32"))]
+pub const SKIN_PROBE: &str = include_str!("../../shaders/skin_probe.wgsl");
 /// HDR to output.
 pub const TONEMAP: &str = include_str!("../../shaders/tonemap.wgsl");
 

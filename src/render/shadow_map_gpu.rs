@@ -2,7 +2,7 @@
 //! the bind group the light pass samples through. Small placeholders until the mode is first used,
 //! so the volume mode pays no memory for it.
 
-use super::pipelines::vertex_buffers;
+use super::pipelines::{vertex_buffers, VertexKind};
 use super::shaders;
 use super::shadow_map::{
     FACE_MAP_SIZE, MATRIX_STRIDE, MAX_SHADOW_MATRICES, SHADOW_MAP_FORMAT, SUN_MAP_SIZE,
@@ -21,6 +21,8 @@ pub struct ShadowMapGpu {
     pub static_pipeline: wgpu::RenderPipeline,
     /// Depth-only pipeline for deforming casters.
     pub deform_pipeline: wgpu::RenderPipeline,
+    /// Depth-only pipeline for skinned characters.
+    pub skinned_pipeline: wgpu::RenderPipeline,
     caster_matrices: wgpu::Buffer,
     lookup_matrices: wgpu::Buffer,
     sampler: wgpu::Sampler,
@@ -73,7 +75,11 @@ fn texture_entry(binding: u32, dim: wgpu::TextureViewDimension) -> wgpu::BindGro
 
 impl ShadowMapGpu {
     /// Placeholders (1 x 1 maps) and the pipelines; `scene_layout` is group 0 of every pass.
-    pub fn new(device: &wgpu::Device, scene_layout: &wgpu::BindGroupLayout) -> Self {
+    pub fn new(
+        device: &wgpu::Device,
+        scene_layout: &wgpu::BindGroupLayout,
+        skin_layout: &wgpu::BindGroupLayout,
+    ) -> Self {
         let lookup_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("shadow map lookup"),
             entries: &[
@@ -142,8 +148,8 @@ impl ShadowMapGpu {
             compare: Some(wgpu::CompareFunction::LessEqual),
             ..Default::default()
         });
-        let (static_pipeline, deform_pipeline) =
-            caster_pipelines(device, scene_layout, &caster_layout);
+        let [static_pipeline, deform_pipeline, skinned_pipeline] =
+            caster_pipelines(device, scene_layout, &caster_layout, skin_layout);
         let sun = layer_view(&depth_texture(device, "sun map", 1, 1), 0);
         let faces = depth_texture(device, "face maps", 1, 1).create_view(&array_view());
         let lookup = lookup_group(
@@ -159,6 +165,7 @@ impl ShadowMapGpu {
             caster_bind_group,
             static_pipeline,
             deform_pipeline,
+            skinned_pipeline,
             caster_matrices,
             lookup_matrices,
             sampler,
@@ -259,25 +266,35 @@ fn caster_pipelines(
     device: &wgpu::Device,
     scene_layout: &wgpu::BindGroupLayout,
     caster_layout: &wgpu::BindGroupLayout,
-) -> (wgpu::RenderPipeline, wgpu::RenderPipeline) {
+    skin_layout: &wgpu::BindGroupLayout,
+) -> [wgpu::RenderPipeline; 3] {
     let module = shaders::scene_module(device, "shadow_map.wgsl", shaders::SHADOW_MAP);
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("shadow caster"),
         bind_group_layouts: &[Some(scene_layout), Some(caster_layout)],
         immediate_size: 0,
     });
-    let make = |deform: bool| {
-        let buffers = vertex_buffers(deform);
+    let skinned_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("skinned shadow caster"),
+        bind_group_layouts: &[Some(scene_layout), Some(caster_layout), Some(skin_layout)],
+        immediate_size: 0,
+    });
+    let make = |kind: VertexKind| {
+        let buffers = vertex_buffers(kind);
         device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some(if deform {
-                "deform shadow caster"
-            } else {
-                "shadow caster"
+            label: Some(match kind {
+                VertexKind::Static => "shadow caster",
+                VertexKind::Deform => "deform shadow caster",
+                VertexKind::Skinned => "skinned shadow caster",
             }),
-            layout: Some(&layout),
+            layout: Some(if kind == VertexKind::Skinned {
+                &skinned_layout
+            } else {
+                &layout
+            }),
             vertex: wgpu::VertexState {
                 module: &module,
-                entry_point: Some(if deform { "vs_deform" } else { "vs_main" }),
+                entry_point: Some(kind.entry_point()),
                 compilation_options: Default::default(),
                 buffers: &buffers,
             },
@@ -300,5 +317,9 @@ fn caster_pipelines(
             cache: None,
         })
     };
-    (make(false), make(true))
+    [
+        make(VertexKind::Static),
+        make(VertexKind::Deform),
+        make(VertexKind::Skinned),
+    ]
 }

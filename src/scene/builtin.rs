@@ -20,6 +20,10 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
     ("level", include_str!("../../assets/scenes/level.json")),
     ("creases", include_str!("../../assets/scenes/creases.json")),
     ("pile", include_str!("../../assets/scenes/pile.json")),
+    (
+        "characters",
+        include_str!("../../assets/scenes/characters.json"),
+    ),
 ];
 
 pub(super) fn builtin_scene_text(name: &str) -> Option<&'static str> {

@@ -45,10 +45,38 @@ pub struct SceneDesc {
     /// The player, if the scene can be played.
     #[serde(default)]
     pub player: Option<PlayerDesc>,
+    /// Animated characters (built-in glTF models) standing in the scene.
+    #[serde(default)]
+    pub characters: Vec<CharacterDesc>,
     /// Material and body constants (friction, masses, damping, shine); each defaults to the
     /// game's own value.
     #[serde(default)]
     pub materials: super::MaterialsDesc,
+}
+
+/// An animated character: a built-in model playing one of its clips where it stands.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CharacterDesc {
+    /// A built-in model (`character`).
+    pub model: String,
+    /// Where its feet stand (x, y, z), metres.
+    pub position: [f32; 3],
+    /// Facing, degrees about +y (0 faces +z).
+    #[serde(default)]
+    pub yaw_degrees: f32,
+    /// The clip it plays (the character's: `idle`, `walk`, `run`, `jump`).
+    pub clip: String,
+    /// Where in the clip it starts, seconds.
+    #[serde(default)]
+    pub time: f32,
+    /// Playback rate, 0..=10 (0 holds the pose).
+    #[serde(default = "one")]
+    pub speed: f32,
+}
+
+fn one() -> f32 {
+    1.0
 }
 
 /// A square area over which more of the game's 0.5 m jelly cubes are dropped in layers, on

@@ -13,6 +13,8 @@ pub const MAX_SPRINGS: usize = 2_000_000;
 pub const MAX_BODIES: usize = 4_096;
 /// Point lights (shadow maps draw the first [`crate::render::MAX_LIGHTS`] of them).
 pub const MAX_POINT_LIGHTS: usize = 64;
+/// Animated characters.
+pub const MAX_CHARACTERS: usize = 64;
 /// Hills on the terrain.
 pub const MAX_HILLS: usize = 256;
 /// Every position stays within this many metres of the origin on each axis (f32 keeps

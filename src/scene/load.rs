@@ -129,6 +129,50 @@ impl Validator<'_> {
         }
     }
 
+    /// Characters: a built-in model, one of its clips, a place and sane numbers.
+    fn characters(&self) -> Result<(), SceneError> {
+        let characters = &self.scene.characters;
+        if characters.len() > limits::MAX_CHARACTERS {
+            return Err(self.fail(
+                "characters".into(),
+                &format!(
+                    "has {} entries; at most {}",
+                    characters.len(),
+                    limits::MAX_CHARACTERS
+                ),
+            ));
+        }
+        for (i, c) in characters.iter().enumerate() {
+            let field = |f: &str| format!("characters[{i}].{f}");
+            let Some(model) = crate::model::builtin_model(&c.model) else {
+                let known: Vec<&str> = crate::model::BUILTIN_MODELS
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .collect();
+                return Err(self.fail(
+                    field("model"),
+                    &format!(
+                        "is `{}`; the built-in models are {}",
+                        c.model,
+                        known.join(", ")
+                    ),
+                ));
+            };
+            if model.clip(&c.clip).is_none() {
+                let clips: Vec<&str> = model.clips.iter().map(|k| k.name.as_str()).collect();
+                return Err(self.fail(
+                    field("clip"),
+                    &format!("is `{}`; `{}` has {}", c.clip, c.model, clips.join(", ")),
+                ));
+            }
+            self.position(&field("position"), &c.position)?;
+            self.finite(&field("yaw_degrees"), &[c.yaw_degrees])?;
+            self.within(&field("time"), c.time, 0.0..=3600.0)?;
+            self.within(&field("speed"), c.speed, 0.0..=10.0)?;
+        }
+        Ok(())
+    }
+
     /// The player and the spring camera.
     fn play(&self) -> Result<(), SceneError> {
         let s = self.scene;
@@ -381,6 +425,7 @@ impl Validator<'_> {
             return Err(self.fail("camera.fov_y_degrees".into(), "must be within 1..=170"));
         }
         self.play()?;
+        self.characters()?;
         self.nonzero_direction("sun.direction", &s.sun.direction)?;
         self.colour("sun.color", &s.sun.color)?;
         self.finite("sun.intensity", &[s.sun.intensity])?;
@@ -611,6 +656,39 @@ mod tests {
             json["dropper"][field] = value;
             let err = parse_scene("drop.json", &json.to_string()).unwrap_err();
             assert!(err.to_string().contains(&format!("`{name}`")), "{err}");
+        }
+    }
+
+    #[test]
+    fn bad_character_values_name_their_field() {
+        let base = builtin_scene_text("characters").expect("characters exists");
+        for (field, value, expected) in [
+            (
+                "model",
+                serde_json::json!("robot"),
+                "`characters[1].model` is `robot`; the built-in models are character",
+            ),
+            (
+                "clip",
+                serde_json::json!("dance"),
+                "`characters[1].clip` is `dance`; `character` has idle, walk, run, jump",
+            ),
+            (
+                "position",
+                serde_json::json!([1e9, 0.0, 0.0]),
+                "`characters[1].position`",
+            ),
+            (
+                "speed",
+                serde_json::json!(-1.0),
+                "`characters[1].speed` must be within 0..=10",
+            ),
+            ("time", serde_json::json!(-0.5), "`characters[1].time`"),
+        ] {
+            let mut json: serde_json::Value = serde_json::from_str(base).expect("valid json");
+            json["characters"][1][field] = value;
+            let err = parse_scene("chars.json", &json.to_string()).unwrap_err();
+            assert!(err.to_string().contains(expected), "{err}");
         }
     }
 

@@ -12,9 +12,9 @@ mod terrain;
 
 pub use builtin::BUILTIN_SCENES;
 pub use desc::{
-    AmbientDesc, BoxDesc, CameraDesc, ClothSheetDesc, DropperDesc, GroundDesc, HillDesc, JellyDesc,
-    JellyShape, NormalMode, PointLightDesc, SceneDesc, SkyDesc, SphereDesc, SunDesc, TerrainDesc,
-    WorldDesc,
+    AmbientDesc, BoxDesc, CameraDesc, CharacterDesc, ClothSheetDesc, DropperDesc, GroundDesc,
+    HillDesc, JellyDesc, JellyShape, NormalMode, PointLightDesc, SceneDesc, SkyDesc, SphereDesc,
+    SunDesc, TerrainDesc, WorldDesc,
 };
 pub use error::SceneError;
 pub use load::{load_scene, parse_scene, parse_scene_bytes};

@@ -72,7 +72,11 @@ impl Renderer {
             .deform_draws
             .iter()
             .filter_map(|&(key, _)| self.deform.get(key)?.as_ref().map(|d| d.bounds));
-        statics.chain(deforming)
+        let skinned = self
+            .skinned_draws
+            .iter()
+            .filter_map(|&key| self.skinned.get(key)?.as_ref().map(|c| c.bounds));
+        statics.chain(deforming).chain(skinned)
     }
 
     /// One depth pass per matrix: the sun's map, then each point light's six faces. A caster is
@@ -148,6 +152,17 @@ impl Renderer {
             if visible(body.bounds) {
                 body.bind(&mut pass, &self.instances);
                 pass.draw_indexed(0..body.surface_indices, 0, instance..instance + 1);
+                self.stats.map_draws += 1;
+            }
+        }
+        pass.set_pipeline(&self.maps.skinned_pipeline);
+        for &key in &self.skinned_draws {
+            let Some(Some(character)) = self.skinned.get(key) else {
+                continue;
+            };
+            if visible(character.bounds) {
+                character.bind(&mut pass);
+                pass.draw_indexed(0..character.surface_indices, 0, 0..1);
                 self.stats.map_draws += 1;
             }
         }

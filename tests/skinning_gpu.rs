@@ -1,0 +1,47 @@
+//! The GPU's skinning (the passes' own WGSL, read back through a float target) against the
+//! CPU reference, for the character in several poses of every clip.
+
+use glam::{Mat4, Quat, Vec3};
+use wobble::model::{builtin_model, skin_vertices, SkinScratch};
+use wobble::platform::headless::Headless;
+use wobble::render::skin_probe::gpu_skinned_positions;
+
+#[test]
+fn gpu_skinning_matches_the_cpu_reference() {
+    let headless = Headless::new().unwrap_or_else(|e| panic!("this test needs a GPU adapter: {e}"));
+    let model = builtin_model("character").expect("the built-in character");
+    let mesh = 0;
+    let world =
+        Mat4::from_rotation_translation(Quat::from_rotation_y(0.7), Vec3::new(3.0, 0.2, -2.0));
+    let mut scratch = SkinScratch::default();
+    let (mut cpu, mut normals) = (Vec::new(), Vec::new());
+    let mut worst = 0.0f32;
+    let mut corners = 0;
+    for clip in 0..model.clips.len() {
+        for t in [0.0, 0.13, 0.41] {
+            let mut pose = model.rest_pose();
+            model.clips[clip].sample_into(t, true, &mut pose);
+            scratch.pose(&model, 0, &pose);
+            let joints: Vec<Mat4> = scratch.joints.iter().map(|j| world * *j).collect();
+            skin_vertices(
+                &model.meshes[mesh],
+                &scratch.globals,
+                &joints,
+                &mut cpu,
+                &mut normals,
+            );
+            let gpu = gpu_skinned_positions(&headless.ctx, &model, mesh, &joints)
+                .unwrap_or_else(|e| panic!("readback: {e}"));
+            assert!(!gpu.is_empty());
+            for (source, p) in &gpu {
+                worst = worst.max(p.distance(cpu[*source as usize]));
+            }
+            corners += gpu.len();
+        }
+    }
+    eprintln!("GPU vs CPU skinning: {corners} corners, worst difference {worst:e} m");
+    assert!(
+        worst < 1e-4,
+        "GPU skinning differs from the CPU reference by {worst} m"
+    );
+}
