@@ -31,6 +31,9 @@ export function showMessage(element, text) {
 
 const loads = new Map();
 let autoBackend = null;
+/** After a panic the shared wasm module cannot be trusted: every demo stops, none starts. */
+let poisoned = null;
+const failAll = new Set();
 
 /** Which build `backend` ('auto', 'webgpu' or 'webgl') means here: auto takes WebGPU when the
  *  browser has it and gives an adapter, else WebGL2; neither is an error. */
@@ -155,6 +158,7 @@ export async function mount(canvas, options = {}) {
       throw new TypeError(`mount: ${name} must be a function, got ${String(f)}`);
     }
   }
+  if (poisoned) throw new Error(`mount: Wobble stopped after a panic (reload the page): ${poisoned}`);
   const { module, wasm, backend: build } = await loadWobble(onProgress, backend);
   const { builtinScenes, createGpu, physicsHash, replayHash, sceneHash, startWobble } = module;
   const scenes = builtinScenes();
@@ -189,18 +193,31 @@ export async function mount(canvas, options = {}) {
       sizeCanvas(canvas, width, height, dpr);
     }
     app.resize(canvas.width, canvas.height);
+    wake();
+    // A canvas with no area neither steps nor draws; given a size, it starts.
+    showOrHide();
   });
-  resizer.observe(canvas);
 
   const controls = attachControls(canvas, app, keys === 'page' ? window : canvas, signal);
 
-  const fail = (error) => {
+  const fail = (error, because = null) => {
     if (failed) return;
     // After a panic the module traps: the panic hook left the message on globalThis.
-    failed = String(globalThis.__wobblePanic ?? error?.message ?? error);
+    const panic = globalThis.__wobblePanic;
+    failed = because ?? String(panic ?? error?.message ?? error);
     stopLoop();
+    failAll.delete(fail);
     onError?.(failed);
+    if (panic && !poisoned) {
+      poisoned = String(panic);
+      for (const other of [...failAll]) other(null, `another demo panicked: ${poisoned}`);
+    }
   };
+  failAll.add(fail);
+  // Paused and untouched, a demo draws nothing: two frames after the last change, it idles.
+  let quiet = 0;
+  let lastDrawn = 0;
+  const wake = () => { quiet = 0; };
   const recoverDevice = () => {
     recovering = true;
     createGpu(canvas, msaa).then((gpu) => {
@@ -208,6 +225,7 @@ export async function mount(canvas, options = {}) {
       if (destroyed) { gpu.free(); return; }
       app.replaceGpu(gpu);
       deviceRecoveries += 1;
+      wake();
     }, fail);
   };
   let lastTick = null;
@@ -215,14 +233,19 @@ export async function mount(canvas, options = {}) {
     frameRequest = null;
     if (destroyed || failed) return;
     try {
-      controls.pollGamepad(lastTick === null ? 0 : Math.min(0.1, (now - lastTick) / 1000));
+      if (controls.pollGamepad(lastTick === null ? 0 : Math.min(0.1, (now - lastTick) / 1000))) wake();
       lastTick = now;
       if (app.deviceLost()) {
         if (!recovering) recoverDevice();
-      } else {
+      } else if (!app.isPaused() || quiet < 2) {
+        quiet = app.isPaused() ? quiet + 1 : 0;
         app.frame(now);
-        if (firstFrameMs === null && app.stats().frame > 0) firstFrameMs = performance.now();
-        onFrame?.();
+        const drawn = app.drawn();
+        if (drawn > lastDrawn) {
+          lastDrawn = drawn;
+          firstFrameMs ??= performance.now();
+          onFrame?.();
+        }
       }
     } catch (error) {
       fail(error);
@@ -235,7 +258,8 @@ export async function mount(canvas, options = {}) {
     frameRequest = null;
   };
   const visible = () => onscreen && document.visibilityState !== 'hidden';
-  const running = () => !destroyed && !failed && (!pauseWhenHidden || visible());
+  const running = () => !destroyed && !failed && canvas.width > 0 && canvas.height > 0 &&
+    (!pauseWhenHidden || visible());
   const startLoop = () => {
     if (frameRequest !== null || !running()) return;
     // Time spent hidden is not simulated: the next frame steps nothing.
@@ -249,13 +273,25 @@ export async function mount(canvas, options = {}) {
     showOrHide();
   });
   sight.observe(canvas);
+  resizer.observe(canvas);
   document.addEventListener('visibilitychange', showOrHide, { signal });
+  // Any input may change what a paused demo shows.
+  for (const type of ['pointerdown', 'pointermove', 'wheel', 'keydown', 'keyup']) {
+    (type.startsWith('key') && keys === 'page' ? window : canvas).addEventListener(type, wake, { signal, passive: true });
+  }
   startLoop();
+  let sceneTicket = 0;
 
   const live = (name) => {
     if (destroyed) throw new Error(`${name}: this Wobble was destroyed`);
     if (failed) throw new Error(`${name}: this Wobble stopped after an error: ${failed}`);
     return app;
+  };
+  // A call that may change what is shown: a paused demo draws again.
+  const act = (name) => {
+    const a = live(name);
+    wake();
+    return a;
   };
   return Object.freeze({
     /** Frame number, simulated time, adapter and backend names, timings; `running` says
@@ -274,12 +310,16 @@ export async function mount(canvas, options = {}) {
     /** The running game's state hash: equal before and after anything that changes nothing. */
     stateHash: () => live('stateHash').stateHash(),
     /** Shadows: 'volumes' (stencil shadow volumes) or 'maps' (shadow maps). */
-    setShadowMode: (mode) => live('setShadowMode').setShadowMode(oneOf('setShadowMode: mode', mode, ['volumes', 'maps'])),
+    setShadowMode: (mode) => act('setShadowMode').setShadowMode(oneOf('setShadowMode: mode', mode, ['volumes', 'maps'])),
     /** Switches to another scene (built-in name or scene JSON URL); on an error the running
      *  scene stays and the promise rejects with the message. */
     setScene: async (name) => {
+      // The last call wins: a slow scene file that arrives after a later call is dropped.
+      const ticket = ++sceneTicket;
       const next = await resolveScene('setScene: name', name, scenes, onProgress);
-      live('setScene').setScene(next.name, next.text);
+      if (ticket !== sceneTicket) return false;
+      act('setScene').setScene(next.name, next.text);
+      return true;
     },
     /** Plays the replay file at `url` headless in its scene; resolves to the game's state hash,
      *  equal to `wobble replay --input FILE` natively. */
@@ -291,21 +331,21 @@ export async function mount(canvas, options = {}) {
     },
     /** Drops the scene's next batch of jelly cubes (scenes with a dropper, e.g. `pile`);
      *  returns how many were added. */
-    dropJellies: () => live('dropJellies').dropJellies(),
+    dropJellies: () => act('dropJellies').dropJellies(),
     /** Throws a ball where the camera looks (F). */
-    throwBall: () => live('throwBall').throwBall(),
+    throwBall: () => act('throwBall').throwBall(),
     /** Starts the scene again (R); the panel's settings carry over. */
-    reset: () => live('reset').reset(),
+    reset: () => act('reset').reset(),
     /** Every panel setting: `[{ key, value, type: 'number'|'choice'|'toggle', min, max, step,
      *  options }]`. */
     params: () => JSON.parse(live('params').params()),
     /** Sets one setting by key (e.g. `substeps`, `jelly.volume.stiffness`, `overlay.springs`);
      *  throws a readable error for a bad key or value. */
-    setParam: (key, value) => live('setParam').setParam(text('setParam: key', key), settingValue(`setParam: ${key}`, value)),
+    setParam: (key, value) => act('setParam').setParam(text('setParam: key', key), settingValue(`setParam: ${key}`, value)),
     /** Pauses (true) or resumes the simulation (P); frames keep drawing. */
-    setPaused: (paused) => live('setPaused').setPaused(boolean('setPaused: paused', paused)),
+    setPaused: (paused) => act('setPaused').setPaused(boolean('setPaused: paused', paused)),
     /** One fixed step (N), meant for while paused. */
-    step: () => live('step').step(),
+    step: () => act('step').step(),
     /** Stops the animation loop (the instance stays; `destroy()` frees it). */
     stop: () => { destroyed || stopLoop(); },
     /** Frees everything: the loop, every listener and observer, the GPU device, the wasm
@@ -313,6 +353,7 @@ export async function mount(canvas, options = {}) {
     destroy: () => {
       if (destroyed) return;
       destroyed = true;
+      failAll.delete(fail);
       stopLoop();
       listening.abort();
       resizer.disconnect();
@@ -327,8 +368,8 @@ export async function mount(canvas, options = {}) {
       }
     },
     /** Test hooks: lose the GPU device (it is recreated and the game goes on), panic. */
-    debugLoseDevice: () => live('debugLoseDevice').debugLoseDevice(),
-    debugPanic: () => live('debugPanic').debugPanic(),
+    debugLoseDevice: () => act('debugLoseDevice').debugLoseDevice(),
+    debugPanic: () => act('debugPanic').debugPanic(),
   });
 }
 
@@ -516,7 +557,8 @@ function attachTouch(canvas, app, sendControls, signal) {
 }
 
 // Gamepad (standard mapping): left stick moves, right stick looks, A jumps, X throws, the left
-// stick pressed in runs. Polled once per frame; it takes over while it is used.
+// stick pressed in runs. Polled once per frame; it takes over while it is used. Returns
+// whether it was used.
 const DEAD_ZONE = 0.15;
 const PAD_LOOK_PER_SECOND = 2.5;
 
@@ -525,7 +567,7 @@ function gamepadPoller(app, sendControls, focused) {
   let throwWasDown = false;
   return (dt) => {
     const pad = navigator.getGamepads?.().find((p) => p && p.connected);
-    if (!pad || !focused()) return;
+    if (!pad || !focused()) return false;
     const axis = (i) => (Math.abs(pad.axes[i] ?? 0) > DEAD_ZONE ? pad.axes[i] : 0);
     const down = (i) => Boolean(pad.buttons[i]?.pressed);
     const [mx, my, lx, ly] = [axis(0), -axis(1), axis(2), axis(3)];
@@ -542,5 +584,7 @@ function gamepadPoller(app, sendControls, focused) {
     }
     if (down(2) && !throwWasDown) app.throwBall();
     throwWasDown = down(2);
+    // Whether the pad did anything this frame (a paused demo then draws).
+    return used || lx !== 0 || ly !== 0 || down(2);
   };
 }

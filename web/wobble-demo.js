@@ -58,6 +58,11 @@ export class WobbleDemo extends HTMLElement {
   #loaded = false;
   #error = null;
   #stopUi = [];
+  /** What the running instance was mounted with (a change restarts it). */
+  #mounted = null;
+  /** The scene it shows (or is switching to). */
+  #shownScene = null;
+  #scenePromise = Promise.resolve(true);
 
   constructor() {
     super();
@@ -102,18 +107,44 @@ export class WobbleDemo extends HTMLElement {
 
   attributeChangedCallback(name, old, value) {
     if (old === value) return;
-    const api = this.#handle;
     if (name === 'poster') this.#showPoster();
-    if (!api) return;
-    try {
-      if (name === 'shadows') api.setShadowMode(value ?? 'volumes');
-      if (name === 'paused') this.#setPaused(value !== null);
-      if (name === 'controls') this.#showControls();
-      if (name === 'scene') this.setScene(value ?? 'basic').catch(() => {});
-      if (name === 'steps' || name === 'backend') this.#restart();
-    } catch (error) {
-      this.#fail(error);
+    // A demo stopped by a bad value starts again when a value changes (the fix, perhaps).
+    if (this.#error && this.isConnected && name !== 'poster' && this.loading === 'eager') {
+      this.#restart();
+      return;
     }
+    // While starting, the start reconciles what changed meanwhile.
+    if (this.#handle) this.#reconcile();
+  }
+
+  /** Brings the running instance in line with every attribute: the last value wins. */
+  #reconcile() {
+    const api = this.#handle;
+    if (!api) return;
+    if (this.steps !== this.#mounted.steps || this.backend !== this.#mounted.backend) {
+      this.#restart();
+      return;
+    }
+    try {
+      api.setShadowMode(this.shadows);
+    } catch (error) {
+      // A bad value is reported; the demo keeps what it had.
+      this.#dispatch('error', { message: String(error?.message ?? error) });
+    }
+    if (api.stats().paused !== this.paused) this.#setPaused(this.paused);
+    if (this.controls !== !this.#parts.hud.hidden) this.#showControls();
+    if (this.scene !== this.#shownScene) this.#applyScene(this.scene);
+  }
+
+  #applyScene(name) {
+    const generation = this.#generation;
+    this.#shownScene = name;
+    this.#scenePromise = this.#handle.setScene(name);
+    this.#scenePromise.catch((error) => {
+      if (generation !== this.#generation) return;
+      // The running scene stays; the attribute says what was asked, the event why not.
+      this.#dispatch('error', { message: String(error?.message ?? error) });
+    });
   }
 
   get scene() { return this.getAttribute('scene') ?? 'basic'; }
@@ -146,19 +177,11 @@ export class WobbleDemo extends HTMLElement {
   pause() { this.paused = true; }
   /** Starts the scene again. */
   reset() { this.#handle?.reset(); }
-  /** Switches the scene (built-in name or URL); resolves once it runs, rejects with the message. */
-  async setScene(name) {
-    if (!this.#handle) {
-      if (this.getAttribute('scene') !== name) this.setAttribute('scene', name);
-      return;
-    }
-    try {
-      await this.#handle.setScene(name);
-      if (this.getAttribute('scene') !== name) this.setAttribute('scene', name);
-    } catch (error) {
-      this.#dispatch('error', { message: String(error?.message ?? error) });
-      throw error;
-    }
+  /** Switches the scene (built-in name or URL) by setting the attribute; resolves true once it
+   *  runs (false when a later change overtook it), rejects with the message. */
+  setScene(name) {
+    this.setAttribute('scene', name);
+    return this.#handle ? this.#scenePromise : Promise.resolve(true);
   }
   /** The running demo's numbers (see the README's stats list); `{ error }` or `{ loading }`. */
   stats() {
@@ -175,11 +198,25 @@ export class WobbleDemo extends HTMLElement {
     this.#parts.bar.style.width = '0';
     this.#loaded = false;
     const steps = this.steps;
+    const backend = this.backend;
+    const scene = this.scene;
+    const stepsText = this.getAttribute('steps');
+    if (stepsText !== null && !/^\s*\d+\s*$/.test(stepsText)) {
+      this.#fail(new RangeError(`<wobble-demo> steps must be a whole number of steps, got "${stepsText}"`));
+      return;
+    }
+    // A bad shadows value is reported and the default used: it never stops the demo.
+    let shadows = this.shadows;
+    if (shadows !== 'volumes' && shadows !== 'maps') {
+      const message = `<wobble-demo> shadows must be "volumes" or "maps", got "${shadows}"`;
+      setTimeout(() => this.#dispatch('error', { message }), 0);
+      shadows = 'volumes';
+    }
     this.#starting = mount(this.#parts.canvas, {
-      scene: this.scene,
-      shadows: this.shadows,
+      scene,
+      shadows,
       steps,
-      backend: this.backend,
+      backend,
       paused: this.paused || !this.autoplay,
       onProgress: (p) => {
         if (generation !== this.#generation) return;
@@ -196,10 +233,14 @@ export class WobbleDemo extends HTMLElement {
         return;
       }
       this.#handle = handle;
+      this.#mounted = { steps, backend };
+      this.#shownScene = scene;
       this.#parts.play.hidden = !(this.paused || !this.autoplay);
       // Without autoplay the demo waits paused; `paused` then says so.
       if (!this.autoplay && !this.paused) this.toggleAttribute('paused', true);
       this.#showControls();
+      // Attributes changed while it started.
+      this.#reconcile();
     } catch (error) {
       if (generation === this.#generation) this.#fail(error);
     } finally {
@@ -261,6 +302,12 @@ export class WobbleDemo extends HTMLElement {
   #teardown() {
     this.#generation += 1;
     this.#starting = null;
+    this.#mounted = null;
+    this.#shownScene = null;
+    // A fresh canvas: a canvas keeps the first kind of context it gave (WebGPU or WebGL2).
+    const fresh = this.#parts.canvas.cloneNode(false);
+    this.#parts.canvas.replaceWith(fresh);
+    this.#parts.canvas = fresh;
     for (const stop of this.#stopUi) stop();
     this.#stopUi = [];
     this.#handle?.destroy();
@@ -277,7 +324,8 @@ export class WobbleDemo extends HTMLElement {
     this.#parts.play.hidden = true;
     this.#parts.message.textContent = message;
     this.#parts.message.hidden = false;
-    this.#dispatch('error', { message });
+    // A task later, so scripts after the element (module scripts included) hear it too.
+    setTimeout(() => this.#dispatch('error', { message }), 0);
   }
 
   #dispatch(type, detail) {

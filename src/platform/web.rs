@@ -292,6 +292,17 @@ impl Wobble {
         self.app.single_step();
     }
 
+    /// Frames drawn so far (cheaper than `stats().frame`, for the page's loop).
+    pub fn drawn(&self) -> f64 {
+        self.rendered_frames as f64
+    }
+
+    /// Whether stepping is paused (cheap, for the page's loop).
+    #[wasm_bindgen(js_name = isPaused)]
+    pub fn is_paused(&self) -> bool {
+        self.app.paused()
+    }
+
     /// Camera zoom steps (mouse wheel).
     pub fn zoom(&mut self, steps: f32) {
         self.input.zoom += steps;

@@ -67,7 +67,8 @@ pub fn parse_scene_bytes(source_name: &str, bytes: &[u8]) -> Result<SceneDesc, S
     let mut json = serde_json::Deserializer::from_slice(bytes);
     let scene: SceneDesc = serde_path_to_error::deserialize(&mut json).map_err(|e| {
         let field = e.path().to_string();
-        let field = (field != ".").then_some(field);
+        // "." is the whole file, "?" a place serde could not name (the end of the file).
+        let field = (field != "." && field != "?").then_some(field);
         parse_error(e.into_inner(), field)
     })?;
     json.end().map_err(|e| parse_error(e, None))?;

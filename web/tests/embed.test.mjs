@@ -236,7 +236,7 @@ test('a lost GPU device is recreated and the game goes on from the same step', a
     const hash = () => page.evaluate(() => document.getElementById('d').api.stateHash());
     const before = await hash();
     await page.evaluate(() => document.getElementById('d').api.debugLoseDevice());
-    const back = await waitDemo(page, 'd', new Function(`return (s) => s.deviceRecoveries === 1 && s.frame >= ${paused.frame + 5}`)());
+    const back = await waitDemo(page, 'd', new Function(`return (s) => s.deviceRecoveries === 1 && s.frame > ${paused.frame}`)());
     assert.equal(back.steps, paused.steps, 'same step after the new device');
     assert.equal(await hash(), before, 'same state after the new device');
     await page.evaluate(() => document.getElementById('d').play());
@@ -257,6 +257,9 @@ test('a zero-sized demo starts without drawing and renders once it has a size', 
     await sleep(500);
     const empty = await demoStats(page, 'z');
     assert.equal(empty.frame, 0, 'nothing drawn at 0x0');
+    assert.equal(empty.steps, 0, 'nothing stepped at 0x0: no one sees it');
+    assert.equal(await page.evaluate(() => document.getElementById('z').shadowRoot
+      .querySelector('.progress').hidden), false, 'no load event before a drawn frame');
     assert.equal(empty.error, undefined);
     await page.evaluate(() => { document.getElementById('z').style.cssText = 'width:200px;height:120px'; });
     const drawn = await waitDemo(page, 'z', (s) => s.frame >= 2 && s.width === 200 && s.height === 120);
@@ -288,7 +291,9 @@ test('errors show in the element: a bad scene, a missing scene file, a panic', a
     assert.match((await errorOf('missing')).error, /no\/such\/scene\.json: HTTP 404/);
 
     await addDemo(page, 'p', { scene: 'basic', autoplay: '' });
+    await addDemo(page, 'o', { scene: 'basic', autoplay: '' });
     await waitDemo(page, 'p', (s) => s.frame >= 2);
+    await waitDemo(page, 'o', (s) => s.frame >= 2);
     await page.evaluate(() => {
       window.panicEvent = null;
       document.getElementById('p').addEventListener('error', (e) => { window.panicEvent = e.detail.message; });
@@ -296,6 +301,10 @@ test('errors show in the element: a bad scene, a missing scene file, a panic', a
     });
     const panic = await errorOf('p');
     assert.match(panic.error, /debugPanic was called/);
+    // The module is shared and not to be trusted after a panic: every demo stops.
+    const other = await errorOf('o');
+    assert.match(other.error, /another demo panicked: [\s\S]*debugPanic was called/);
+    assert.ok(other.shown);
     assert.ok(panic.shown, 'the panic message is shown, not a frozen canvas');
     assert.match(await page.evaluate(() => window.panicEvent), /debugPanic was called/);
     // The panic is logged, and Chromium logs the 404; nothing else is.
@@ -325,6 +334,80 @@ test('the WebGL2 build renders the shadow-box scene with its shadow volumes, as 
       '--out', native], { encoding: 'utf8', env: { ...process.env, WGPU_BACKEND: 'gl' } });
     console.log(`WebGL2 vs native GL: ${compareImages(png, native, 'webgl-shadow-box')};` +
       ` first frame ${(shown.firstFrameMs - shown.loadMs).toFixed(0)} ms after mount`);
+    assert.deepEqual(browser.consoleErrors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('attributes changed in a burst end in their last values, and a bad one never kills the demo', async () => {
+  const browser = await openBrowser({ width: 600, height: 400 });
+  const { page } = browser;
+  try {
+    await emptyArticle(page);
+    await addDemo(page, 'r', { scene: 'basic', autoplay: '' });
+    await waitDemo(page, 'r', (s) => s.frame >= 2);
+    await page.evaluate(() => {
+      window.burstErrors = [];
+      const d = document.getElementById('r');
+      d.addEventListener('error', (e) => window.burstErrors.push(e.detail.message));
+      // Two scenes in one tick (this froze the tab once: the attribute and the switch
+      // chased each other), then a slow scene file overtaken by a built-in one.
+      d.setScene('jelly');
+      d.setScene('level');
+      d.setAttribute('scene', '/assets/scenes/jelly.json');
+      d.setAttribute('scene', 'basic');
+      d.setAttribute('shadows', 'soft');
+    });
+    await page.waitForTimeout(1500);
+    const after = await demoStats(page, 'r');
+    assert.equal(after.error, undefined);
+    assert.equal(after.scene, 'basic', 'the last scene asked for is the one shown');
+    assert.equal(after.shadows, 'volumes', 'a bad shadows value leaves the mode in force');
+    const messages = await page.evaluate(() => window.burstErrors);
+    assert.ok(messages.some((m) => m.includes('setShadowMode: mode must be one of')), messages.join('; '));
+    // steps set and removed in one tick: the demo ends without a step limit.
+    await page.evaluate(() => {
+      const d = document.getElementById('r');
+      d.setAttribute('steps', '10');
+      d.removeAttribute('steps');
+    });
+    await waitDemo(page, 'r', (s) => s.steps > 40);
+    // A bad steps value stops it with a message naming the attribute; a good one restarts it.
+    await page.evaluate(() => document.getElementById('r').setAttribute('steps', 'abc'));
+    await page.waitForFunction(() => document.getElementById('r').error !== null, null, { timeout: 30000 });
+    assert.match(await page.evaluate(() => document.getElementById('r').error), /steps must be a whole number of steps, got "abc"/);
+    await page.evaluate(() => document.getElementById('r').setAttribute('steps', '20'));
+    await waitDemo(page, 'r', (s) => s.steps === 20);
+    // backend changed on a live demo: it restarts on a fresh canvas.
+    await page.evaluate(() => document.getElementById('r').setAttribute('backend', 'webgl'));
+    await waitDemo(page, 'r', (s) => s.build === 'webgl' && s.frame >= 2);
+    assert.deepEqual(browser.consoleErrors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('a paused demo nobody touches draws nothing, and draws again on input', async () => {
+  const browser = await openBrowser({ width: 600, height: 400 });
+  const { page } = browser;
+  try {
+    await emptyArticle(page);
+    await addDemo(page, 'q', { scene: 'jelly' });
+    // Without autoplay it waits paused behind its play button.
+    const first = await waitDemo(page, 'q', (s) => s.frame >= 1 && s.paused);
+    await page.waitForTimeout(1000);
+    const idle = await demoStats(page, 'q');
+    assert.ok(idle.frame <= first.frame + 2, `paused and untouched: ${idle.frame - first.frame} more frames`);
+    assert.equal(idle.steps, 0);
+    // A drag orbits the camera: it draws again, and still does not step.
+    const box = await page.locator('#q').boundingBox();
+    await page.mouse.move(box.x + 50, box.y + 50);
+    await page.mouse.down();
+    await page.mouse.move(box.x + 120, box.y + 60, { steps: 5 });
+    await page.mouse.up();
+    const moved = await waitDemo(page, 'q', new Function(`return (s) => s.frame > ${idle.frame}`)());
+    assert.equal(moved.steps, 0);
     assert.deepEqual(browser.consoleErrors, []);
   } finally {
     await browser.close();

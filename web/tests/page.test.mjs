@@ -68,6 +68,20 @@ test('canvas is lit and matches the native capture of the same step', async () =
   }
 });
 
+test('skinned characters in the page match the native capture, shadow volumes included', async () => {
+  const browser = await openBrowser({ width: 400, height: 240 });
+  try {
+    await browser.page.goto(`${BASE_URL}?scene=characters&steps=1&hud=0`);
+    const held = await waitForStats(browser.page, (s) => s.steps === 1);
+    await waitForStats(browser.page, new Function(`return (s) => s.frame >= ${held.frame + 3}`)());
+    const png = await browser.page.locator('#wobble').screenshot();
+    console.log(`characters, browser vs native: ${compareWithNative(png, 'characters')}`);
+    assert.deepEqual(browser.consoleErrors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
 test('shadow maps in the page match the native shadow-map capture; M switches modes', async () => {
   const browser = await openBrowser({ width: 320, height: 180 });
   try {
@@ -239,7 +253,7 @@ test('the panel changes settings, rejects bad ones, pauses, steps and turns on o
 
     await page.locator('[data-key="pause"]').click();
     const paused = await waitForStats(page, (s) => s.paused);
-    await waitForStats(page, new Function(`return (s) => s.frame >= ${paused.frame + 5}`)());
+    await page.waitForTimeout(600);
     assert.equal((await page.evaluate(() => window.wobble.stats())).steps, paused.steps, 'paused');
     await page.locator('[data-key="step"]').click();
     await waitForStats(page, new Function(`return (s) => s.steps === ${paused.steps + 1}`)());
