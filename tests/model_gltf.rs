@@ -5,8 +5,7 @@ use glam::{Mat4, Quat, Vec3, Vec4};
 use serde_json::json;
 use wobble::model::glb::BufferBuilder;
 use wobble::model::{
-    character, load_model, skin_vertices, Interpolation, Model, ModelError, SkinScratch,
-    MAX_JOINTS, NO_RESOURCES,
+    character, load_model, Interpolation, Model, ModelError, SkinScratch, MAX_JOINTS, NO_RESOURCES,
 };
 
 fn load(name: &str, bytes: &[u8]) -> Result<Model, ModelError> {
@@ -137,13 +136,7 @@ fn a_three_level_hierarchy_composes_and_four_weights_are_renormalised() {
     let mut scratch = SkinScratch::default();
     scratch.pose(&model, 0, &model.rest_pose());
     let (mut positions, mut normals) = (Vec::new(), Vec::new());
-    skin_vertices(
-        &model.meshes[0],
-        &scratch.globals,
-        &scratch.joints,
-        &mut positions,
-        &mut normals,
-    );
+    scratch.skin(&model.meshes[0], &mut positions, &mut normals);
     for (p, bind) in positions.iter().zip(&model.meshes[0].positions) {
         assert!((*p - *bind).length() < 1e-6, "{p} vs {bind}");
     }
@@ -151,13 +144,7 @@ fn a_three_level_hierarchy_composes_and_four_weights_are_renormalised() {
     let mut pose = model.rest_pose();
     pose.nodes[1].rotation = Quat::from_rotation_z(std::f32::consts::FRAC_PI_2);
     scratch.pose(&model, 0, &pose);
-    skin_vertices(
-        &model.meshes[0],
-        &scratch.globals,
-        &scratch.joints,
-        &mut positions,
-        &mut normals,
-    );
+    scratch.skin(&model.meshes[0], &mut positions, &mut normals);
     // Bind (0, 2.5, 0.1) is 1.5 above the middle joint at (0, 1, 0): it ends 1.5 to the -x side.
     assert!(
         (positions[2] - Vec3::new(-1.5, 1.0, 0.1)).length() < 1e-5,
@@ -235,6 +222,43 @@ fn bad_files_are_refused_with_the_file_the_place_and_the_problem() {
         "{slot}"
     );
 
+    // References the gltf crate would follow blindly (it panicked on these).
+    for (edit, expected) in [
+        (
+            &(|d: &mut serde_json::Value| {
+                d["animations"][0]["channels"][0]["target"]["node"] = json!(99)
+            }) as &dyn Fn(&mut serde_json::Value),
+            "animations[0].channels[0]: targets node 99, and there are 4",
+        ),
+        (
+            &|d: &mut serde_json::Value| {
+                d["animations"][0]["channels"][0]["target"]["path"] = json!("color")
+            },
+            "animates an unknown property",
+        ),
+        (
+            &|d: &mut serde_json::Value| {
+                d["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = json!(99)
+            },
+            "POSITION: names accessor 99",
+        ),
+        (
+            &|d: &mut serde_json::Value| {
+                d["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_1"] = json!(2)
+            },
+            "has WEIGHTS_1: at most four joint weights",
+        ),
+        (
+            &|d: &mut serde_json::Value| d["asset"]["version"] = json!("3.0"),
+            "asset.version: is `3.0`; only glTF 2.x is read",
+        ),
+    ] {
+        let mut doc = glb_json(&good);
+        edit(&mut doc);
+        let message = refused("ref.glb", &rewrite(&good, &doc));
+        assert!(message.contains(expected), "{message}");
+    }
+
     let json = refused("json.gltf", b"{ not json");
     assert!(json.starts_with("json.gltf: the file: "), "{json}");
 }
@@ -308,4 +332,72 @@ fn the_character_has_its_skeleton_clips_and_a_closed_consistently_wound_body() {
         step > 0.3 && sway < 0.05,
         "walk stride {step} m, idle sway {sway} m"
     );
+}
+
+#[test]
+fn files_next_to_a_gltf_are_found_by_percent_encoded_name_and_never_outside_its_folder() {
+    use wobble::model::load_model_file;
+    let dir = std::env::temp_dir().join(format!("wobble-gltf-test-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("sub")).expect("dir");
+    // A .gltf whose buffer is the chain's binary chunk in a file with a space in its name.
+    let good = good_chain();
+    let len = u32::from_le_bytes([good[12], good[13], good[14], good[15]]) as usize;
+    let bin_len = u32::from_le_bytes([
+        good[20 + len],
+        good[21 + len],
+        good[22 + len],
+        good[23 + len],
+    ]) as usize;
+    std::fs::write(
+        dir.join("sub/tri space.bin"),
+        &good[28 + len..28 + len + bin_len],
+    )
+    .expect("bin");
+    let mut doc = glb_json(&good);
+    doc["buffers"][0]["uri"] = json!("sub/tri%20space.bin");
+    std::fs::write(dir.join("model.gltf"), doc.to_string()).expect("gltf");
+    let model = load_model_file(&dir.join("model.gltf")).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(model.meshes.len(), 1);
+    for (uri, expected) in [
+        ("../outside.bin", "outside the model's folder"),
+        ("/etc/passwd", "not a file name next to the model"),
+    ] {
+        doc["buffers"][0]["uri"] = json!(uri);
+        std::fs::write(dir.join("bad.gltf"), doc.to_string()).expect("gltf");
+        let message = load_model_file(&dir.join("bad.gltf"))
+            .expect_err("refused")
+            .to_string();
+        assert!(message.contains(expected), "{message}");
+    }
+    #[cfg(unix)]
+    {
+        std::os::unix::fs::symlink("/etc/hostname", dir.join("link.bin")).expect("symlink");
+        doc["buffers"][0]["uri"] = json!("link.bin");
+        std::fs::write(dir.join("link.gltf"), doc.to_string()).expect("gltf");
+        let message = load_model_file(&dir.join("link.gltf"))
+            .expect_err("refused")
+            .to_string();
+        assert!(message.contains("outside the model's folder"), "{message}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_deep_hierarchy_loads_in_linear_time() {
+    // 20 000 nodes in one chain: the parents-first order once took seconds (quadratic).
+    let nodes: Vec<serde_json::Value> = (0..20_000)
+        .map(|i| {
+            if i + 1 < 20_000 {
+                json!({ "children": [i + 1] })
+            } else {
+                json!({})
+            }
+        })
+        .collect();
+    let doc =
+        json!({ "asset": { "version": "2.0" }, "nodes": nodes, "scenes": [{ "nodes": [0] }] });
+    let model = load("deep.gltf", doc.to_string().as_bytes()).expect("loads");
+    assert_eq!(model.order.len(), 20_000);
+    assert_eq!(model.nodes[19_999].parent, Some(19_998));
 }

@@ -65,6 +65,7 @@ macro_rules! soaks {
 
 soaks! {
     basic: "basic",
+    characters: "characters",
     creases: "creases",
     inside_shadow: "inside-shadow",
     jelly: "jelly",

@@ -84,7 +84,7 @@ fn world_step_does_not_allocate_once_running() {
 
 #[test]
 fn posing_a_character_does_not_allocate_once_running() {
-    use wobble::model::{character, load_model, skin_vertices, SkinScratch, NO_RESOURCES};
+    use wobble::model::{character, load_model, SkinScratch, NO_RESOURCES};
     let model =
         load_model("character.glb", &character::character_glb(), NO_RESOURCES).expect("loads");
     let (walk, run) = (
@@ -100,13 +100,7 @@ fn posing_a_character_does_not_allocate_once_running() {
         model.clips[run].sample_into(t * 1.3, true, &mut b);
         a.blend_towards(&b, 0.4);
         scratch.pose(&model, 0, &a);
-        skin_vertices(
-            &model.meshes[0],
-            &scratch.globals,
-            &scratch.joints,
-            &mut positions,
-            &mut normals,
-        );
+        scratch.skin(&model.meshes[0], &mut positions, &mut normals);
     };
     frame(0.0);
     let before = allocations();

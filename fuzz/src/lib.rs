@@ -408,3 +408,44 @@ pub fn replay(data: &[u8]) -> Outcome {
     }
     Outcome::Accepted
 }
+
+/// The name glTF inputs are loaded under.
+pub const GLTF_SOURCE: &str = "fuzz.gltf";
+
+/// Raw bytes as a glTF file (JSON with embedded buffers, or binary): never a panic; a refusal
+/// names the file; an accepted model samples every clip and skins every mesh without a panic.
+pub fn gltf(data: &[u8]) -> Outcome {
+    use wobble::model::{load_model, skin_vertices, SkinScratch, NO_RESOURCES};
+    let model = match load_model(GLTF_SOURCE, data, NO_RESOURCES) {
+        Err(e) => {
+            let text = e.to_string();
+            assert!(
+                text.starts_with(GLTF_SOURCE),
+                "error without the file: {text}"
+            );
+            return Outcome::Rejected;
+        }
+        Ok(model) => model,
+    };
+    let mut pose = model.rest_pose();
+    let mut scratch = SkinScratch::default();
+    let (mut positions, mut normals) = (Vec::new(), Vec::new());
+    for clip in &model.clips {
+        for t in [0.0, clip.duration * 0.37, clip.duration + 1.0] {
+            clip.sample_into(t, true, &mut pose);
+        }
+    }
+    for mesh in &model.meshes {
+        let skin = mesh.skinning.as_ref().map_or(0, |s| s.skin);
+        scratch.pose(&model, skin, &pose);
+        skin_vertices(
+            mesh,
+            &scratch.globals,
+            &scratch.joints,
+            &mut positions,
+            &mut normals,
+        );
+        assert_eq!(positions.len(), mesh.positions.len());
+    }
+    Outcome::Accepted
+}

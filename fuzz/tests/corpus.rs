@@ -138,3 +138,10 @@ fn replay() {
     let counts = run(runner(200, 4), mutated(corpus), wobble_fuzz::replay);
     both_sides("replay", counts, 200);
 }
+
+#[test]
+fn gltf() {
+    let corpus = replay_stored("gltf", wobble_fuzz::gltf);
+    let counts = run(runner(300, 5), mutated(corpus), wobble_fuzz::gltf);
+    both_sides("gltf", counts, 300);
+}

@@ -297,7 +297,12 @@ impl Game {
             h = hash_vec3s(h, [&c.pos, &c.vel]);
         }
         for c in &self.characters {
-            h = hash_vec3s(h, [&Vec3::new(c.time, c.speed, c.clip as f32)]);
+            let place = c.world_from_model.w_axis.truncate();
+            let facing = c.world_from_model.z_axis.truncate();
+            h = hash_vec3s(
+                h,
+                [&Vec3::new(c.time, c.speed, c.clip as f32), &place, &facing],
+            );
         }
         h
     }

@@ -16,19 +16,76 @@ pub const NO_RESOURCES: fn(&str) -> Result<Vec<u8>, String> =
 #[cfg(not(target_arch = "wasm32"))]
 pub fn load_model_file(path: &std::path::Path) -> Result<Model, ModelError> {
     let name = path.display().to_string();
-    let bytes =
-        std::fs::read(path).map_err(|e| ModelError::new(&name, "the file", e.to_string()))?;
+    let bytes = read_capped(path).map_err(|e| ModelError::new(&name, "the file", e))?;
     let dir = path
         .parent()
-        .map(std::path::Path::to_path_buf)
-        .unwrap_or_default();
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    let dir = dir
+        .canonicalize()
+        .map_err(|e| ModelError::new(&name, "the file", e.to_string()))?;
     load_model(&name, &bytes, |uri| {
-        // Only plain names next to the file: no absolute paths, no climbing out.
-        if uri.contains("..") || uri.starts_with('/') || uri.contains(':') {
+        // URIs are percent-encoded (`tri%20space.bin`); only files inside the model's folder,
+        // by their real path, so neither `..` nor a symlink reads anything else.
+        let file =
+            percent_decode(uri).ok_or_else(|| format!("`{uri}` has a bad percent escape"))?;
+        if file.starts_with('/') || file.contains(':') || file.contains('\\') {
             return Err(format!("`{uri}` is not a file name next to the model"));
         }
-        std::fs::read(dir.join(uri)).map_err(|e| format!("`{uri}`: {e}"))
+        let climbs = std::path::Path::new(&file)
+            .components()
+            .any(|c| c == std::path::Component::ParentDir);
+        if climbs {
+            return Err(format!("`{uri}` is outside the model's folder"));
+        }
+        let real = dir
+            .join(&file)
+            .canonicalize()
+            .map_err(|e| format!("`{uri}`: {e}"))?;
+        if !real.starts_with(&dir) {
+            return Err(format!("`{uri}` is outside the model's folder"));
+        }
+        read_capped(&real).map_err(|e| format!("`{uri}`: {e}"))
     })
+}
+
+/// The most bytes a model file or one of its buffers may have.
+pub const MAX_MODEL_BYTES: u64 = 64 << 20;
+
+/// Reads at most one byte past the limit, so `/dev/zero` or a huge file is refused, not read.
+#[cfg(not(target_arch = "wasm32"))]
+fn read_capped(path: &std::path::Path) -> Result<Vec<u8>, String> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let mut bytes = Vec::new();
+    file.take(MAX_MODEL_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| e.to_string())?;
+    match bytes.len() as u64 > MAX_MODEL_BYTES {
+        true => Err(format!(
+            "is larger than the {MAX_MODEL_BYTES} bytes models are limited to"
+        )),
+        false => Ok(bytes),
+    }
+}
+
+/// `%XX` escapes decoded (None for a bad escape or bytes that are not UTF-8).
+#[cfg(not(target_arch = "wasm32"))]
+fn percent_decode(uri: &str) -> Option<String> {
+    let bytes = uri.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = std::str::from_utf8(bytes.get(i + 1..i + 3)?).ok()?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).ok()
 }
 
 /// The page has no files: every resource comes through [`load_model`]'s resolver.
@@ -60,6 +117,18 @@ pub fn load_model(
             ),
         ));
     }
+    // The references the crate's own validation would follow blindly are checked first, on
+    // the JSON alone.
+    let json = match binary {
+        true => {
+            gltf::Glb::from_slice(bytes)
+                .map_err(|e| err("the file", e.to_string()))?
+                .json
+        }
+        false => std::borrow::Cow::Borrowed(bytes),
+    };
+    let root = gltf::json::Root::from_slice(&json).map_err(|e| err("the file", e.to_string()))?;
+    check_references(&root, source_name)?;
     let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| err("the file", e.to_string()))?;
     let doc = &gltf.document;
     let mut buffers = Vec::new();
@@ -191,18 +260,118 @@ fn read_nodes(doc: &gltf::Document, source_name: &str) -> Result<Vec<ModelNode>,
     Ok(nodes)
 }
 
-/// Node indices, each parent before its children (a cycle's nodes are left out).
+/// Node indices, each parent before its children (a cycle's nodes are left out); linear in
+/// the node count.
 fn parents_first(nodes: &[ModelNode]) -> Vec<usize> {
-    let mut order: Vec<usize> = (0..nodes.len())
-        .filter(|&i| nodes[i].parent.is_none())
-        .collect();
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
+    let mut order = Vec::with_capacity(nodes.len());
+    for (i, n) in nodes.iter().enumerate() {
+        match n.parent {
+            Some(p) => children[p].push(i),
+            None => order.push(i),
+        }
+    }
     let mut next = 0;
     while next < order.len() {
         let parent = order[next];
-        order.extend((0..nodes.len()).filter(|&i| nodes[i].parent == Some(parent)));
+        order.extend_from_slice(&children[parent]);
         next += 1;
     }
     order
+}
+
+/// The references the `gltf` crate follows without checking (it would panic on them): every
+/// animation channel's node, sampler and property, every sampler's accessors, every
+/// primitive's attributes and morph targets; and the format's major version.
+fn check_references(root: &gltf::json::Root, source_name: &str) -> Result<(), ModelError> {
+    use gltf::json::validation::Checked;
+    let err = |place: String, problem: String| Err(ModelError::new(source_name, place, problem));
+    if root.asset.version.split('.').next() != Some("2") {
+        return err(
+            "asset.version".into(),
+            format!("is `{}`; only glTF 2.x is read", root.asset.version),
+        );
+    }
+    let accessors = root.accessors.len();
+    let accessor = |place: String, index: usize| match index < accessors {
+        true => Ok(()),
+        false => err(
+            place,
+            format!("names accessor {index}, and there are {accessors}"),
+        ),
+    };
+    for (a, animation) in root.animations.iter().enumerate() {
+        for (c, channel) in animation.channels.iter().enumerate() {
+            let place = format!("animations[{a}].channels[{c}]");
+            let node = channel.target.node.value();
+            if node >= root.nodes.len() {
+                return err(
+                    place,
+                    format!("targets node {node}, and there are {}", root.nodes.len()),
+                );
+            }
+            if !matches!(channel.target.path, Checked::Valid(_)) {
+                return err(
+                    place,
+                    "animates an unknown property (glTF has translation, rotation, scale, weights)"
+                        .into(),
+                );
+            }
+            let sampler = channel.sampler.value();
+            if sampler >= animation.samplers.len() {
+                return err(
+                    place,
+                    format!(
+                        "uses sampler {sampler}, and there are {}",
+                        animation.samplers.len()
+                    ),
+                );
+            }
+        }
+        for (k, sampler) in animation.samplers.iter().enumerate() {
+            accessor(
+                format!("animations[{a}].samplers[{k}].input"),
+                sampler.input.value(),
+            )?;
+            accessor(
+                format!("animations[{a}].samplers[{k}].output"),
+                sampler.output.value(),
+            )?;
+        }
+    }
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let place = format!("meshes[{m}].primitives[{p}]");
+            for (semantic, index) in &primitive.attributes {
+                let Checked::Valid(semantic) = semantic else {
+                    return err(place, "has an attribute glTF does not define".into());
+                };
+                accessor(format!("{place} {}", semantic.to_string()), index.value())?;
+                if matches!(semantic, gltf::Semantic::Joints(n) | gltf::Semantic::Weights(n) if *n > 0)
+                {
+                    return err(
+                        place,
+                        format!(
+                            "has {}: at most four joint weights per vertex are supported",
+                            semantic.to_string()
+                        ),
+                    );
+                }
+            }
+            if let Some(i) = primitive.indices {
+                accessor(format!("{place} indices"), i.value())?;
+            }
+            for (t, target) in primitive.targets.iter().flatten().enumerate() {
+                for index in [target.positions, target.normals, target.tangents]
+                    .into_iter()
+                    .flatten()
+                {
+                    accessor(format!("{place}.targets[{t}]"), index.value())?;
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 struct Reader<'a> {
@@ -598,13 +767,23 @@ impl Reader<'_> {
                     ),
                 ));
             }
-            let values = raw
+            let values: Vec<Vec4> = raw
                 .chunks_exact(width)
                 .map(|c| match c {
                     [x, y, z] => Vec4::new(*x, *y, *z, 0.0),
                     _ => Vec4::from_slice(c),
                 })
                 .collect();
+            // A rotation key must be a rotation (CUBICSPLINE tangents may be anything).
+            let keys = values
+                .iter()
+                .skip(usize::from(per_key == 3))
+                .step_by(per_key);
+            if let (Property::Rotation, Some(k)) =
+                (property, keys.clone().position(|q| q.length() < 1e-6))
+            {
+                return Err(self.err(&place, format!("rotation key {k} is a zero quaternion")));
+            }
             duration = duration.max(times[times.len() - 1]);
             channels.push(Channel {
                 node: channel.target().node().index(),

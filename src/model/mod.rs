@@ -20,7 +20,7 @@ mod skin;
 pub use anim::{Pose, Trs};
 pub use builtin::{builtin_model, BUILTIN_MODELS};
 pub use error::ModelError;
-pub use load::{load_model, load_model_file, NO_RESOURCES};
+pub use load::{load_model, load_model_file, MAX_MODEL_BYTES, NO_RESOURCES};
 pub use skin::{skin_vertices, SkinScratch};
 
 use glam::{Mat4, Quat, Vec2, Vec3, Vec4};

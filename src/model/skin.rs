@@ -18,6 +18,11 @@ impl SkinScratch {
         model.globals(pose, &mut self.globals);
         model.joint_matrices(skin, &self.globals, &mut self.joints);
     }
+
+    /// [`skin_vertices`] of `mesh` with this scratch's globals and joints.
+    pub fn skin(&self, mesh: &ModelMesh, positions: &mut Vec<Vec3>, normals: &mut Vec<Vec3>) {
+        skin_vertices(mesh, &self.globals, &self.joints, positions, normals);
+    }
 }
 
 /// Skins `mesh` with `joints` (see [`Model::joint_matrices`]) into `positions` and `normals`

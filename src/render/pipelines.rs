@@ -475,8 +475,8 @@ mod layout_tests {
         assert_eq!(end(&VERTEX_ATTRIBUTES), 24);
         assert_eq!(std::mem::size_of::<DeformVertex>(), 48);
         assert_eq!(end(&DEFORM_ATTRIBUTES), 48);
-        assert_eq!(std::mem::size_of::<SkinVertex>(), 132);
-        assert_eq!(end(&SKIN_ATTRIBUTES), 132);
+        assert_eq!(std::mem::size_of::<SkinVertex>(), 128);
+        assert_eq!(end(&SKIN_ATTRIBUTES), 128);
         assert_eq!(
             end(&INSTANCE_ATTRIBUTES) as usize,
             std::mem::size_of::<GpuInstance>()

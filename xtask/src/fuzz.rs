@@ -9,7 +9,13 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 
 /// The targets, as named in `fuzz/Cargo.toml`.
-pub const TARGETS: [&str; 4] = ["scene_json", "scene_structured", "soft_body_soup", "replay"];
+pub const TARGETS: [&str; 5] = [
+    "scene_json",
+    "scene_structured",
+    "soft_body_soup",
+    "replay",
+    "gltf",
+];
 const CARGO_FUZZ_VERSION: &str = "0.13.2";
 
 fn nightly() -> Command {
