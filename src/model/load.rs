@@ -118,18 +118,15 @@ pub fn load_model(
         ));
     }
     // The references the crate's own validation would follow blindly are checked first, on
-    // the JSON alone.
-    let json = match binary {
-        true => {
-            gltf::Glb::from_slice(bytes)
-                .map_err(|e| err("the file", e.to_string()))?
-                .json
-        }
-        false => std::borrow::Cow::Borrowed(bytes),
+    // the JSON alone; then the crate validates the rest.
+    let parsed = gltf::Gltf::from_slice_without_validation(bytes)
+        .map_err(|e| err("the file", e.to_string()))?;
+    check_references(parsed.document.as_json(), source_name)?;
+    let gltf = gltf::Gltf {
+        document: gltf::Document::from_json(parsed.document.into_json())
+            .map_err(|e| err("the file", e.to_string()))?,
+        blob: parsed.blob,
     };
-    let root = gltf::json::Root::from_slice(&json).map_err(|e| err("the file", e.to_string()))?;
-    check_references(&root, source_name)?;
-    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| err("the file", e.to_string()))?;
     let doc = &gltf.document;
     let mut buffers = Vec::new();
     for buffer in doc.buffers() {
