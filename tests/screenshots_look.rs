@@ -284,6 +284,8 @@ fn level_view(eye: [f32; 3], target: [f32; 3]) -> SceneDesc {
     level.camera.fov_y_degrees = 40.0;
     level.camera.mode = Some(CameraMode::Orbit);
     level.point_lights.clear();
+    // Without the walkers: one walks through the flag.
+    level.characters.clear();
     level
 }
 

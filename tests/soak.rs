@@ -28,12 +28,13 @@ fn soak_a_minute(scene: &str) {
     .unwrap_or_else(|e| panic!("{e}"));
     let warm = after_warm_up.expect("sampled after 10 s");
     println!(
-        "{scene}: {} bodies, energy {:.1} J -> max {:.1} (bound {:.1}) -> {:.1}, lowest {:.4} m, \
+        "{scene}: {} bodies, energy {:.1} J -> max {:.1} (bound {:.1}, walkers put in {:.1}) -> {:.1}, lowest {:.4} m, \
          live bytes {warm} at 10 s, most {most} after",
         report.bodies,
         report.initial_energy,
         report.max_energy,
         report.energy_bound(),
+        report.walker_work,
         report.final_energy,
         report.clearance
     );

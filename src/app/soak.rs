@@ -54,12 +54,17 @@ pub struct SoakReport {
     pub finite: bool,
     /// Most points lost in any sample.
     pub lost: usize,
+    /// Work the walking characters did on the bodies they pushed, joules.
+    pub walker_work: f64,
 }
 
 impl SoakReport {
-    /// The energy the soak may reach: the start plus the slack.
+    /// The energy the soak may reach: the start plus the slack plus what the walkers put in.
     pub fn energy_bound(&self) -> f64 {
-        self.initial_energy + ENERGY_SLACK_SHARE * self.initial_energy.abs() + ENERGY_SLACK_J
+        self.initial_energy
+            + ENERGY_SLACK_SHARE * self.initial_energy.abs()
+            + ENERGY_SLACK_J
+            + self.walker_work
     }
 
     /// What failed, if anything.
@@ -113,6 +118,14 @@ fn sample(game: &Game, time: f64) -> SoakSample {
     }
 }
 
+fn walker_work(game: &Game) -> f64 {
+    game.characters
+        .iter()
+        .filter_map(|c| c.walker.as_ref())
+        .map(|w| w.work)
+        .sum()
+}
+
 /// Runs `scene` (a built-in name or a file) for `seconds` of simulated time without input,
 /// calling `each` after every simulated second (and once before the first step).
 pub fn soak(
@@ -140,6 +153,7 @@ pub fn soak(
         clearance: first.clearance,
         finite: first.finite,
         lost: first.lost,
+        walker_work: 0.0,
     };
     for step in 1..=total {
         game.step(dt);
@@ -153,6 +167,7 @@ pub fn soak(
         report.clearance = report.clearance.min(s.clearance);
         report.finite &= s.finite;
         report.lost = report.lost.max(s.lost);
+        report.walker_work = walker_work(&game);
         if !s.finite {
             break;
         }

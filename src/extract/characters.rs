@@ -2,27 +2,50 @@
 //! world-space joint matrices, reusing the frame's pose buffers.
 
 use super::{ExtractedCharacter, ExtractedFrame};
+use crate::game::Animator;
 use crate::game::Game;
-use crate::model::{Pose, SkinScratch};
+use crate::model::{Model, Pose, SkinScratch};
 use glam::Vec3;
 
-/// A character's reusable pose buffers.
+/// A character's reusable pose buffers: the rest pose, the blended pose, one layer's sample.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub(super) struct PoseScratch {
-    pose: Option<Pose>,
+    poses: Option<[Pose; 3]>,
     skin: SkinScratch,
+}
+
+/// Samples the animator's layers and blends them into `pose` (each layer moves the pose
+/// towards its sample by its share of the weight so far, so the weights act as a weighted
+/// average whatever their order).
+fn blend_layers(model: &Model, animator: &Animator, [rest, pose, layer]: &mut [Pose; 3]) {
+    pose.copy_from(rest);
+    let mut total = 0.0f32;
+    for l in animator.layers.iter().filter(|l| l.weight > 0.0) {
+        let Some(clip) = model.clips.get(l.clip) else {
+            continue;
+        };
+        total += l.weight;
+        if total == l.weight {
+            clip.sample_into(l.time, l.looped, pose);
+        } else {
+            layer.copy_from(rest);
+            clip.sample_into(l.time, l.looped, layer);
+            pose.blend_towards(layer, l.weight / total);
+        }
+    }
 }
 
 pub(super) fn extract_characters(game: &Game, out: &mut ExtractedFrame) {
     out.characters.clear();
     out.joint_matrices.clear();
-    if out.pose_scratch.len() < game.characters.len() {
-        out.pose_scratch
-            .resize_with(game.characters.len(), PoseScratch::default);
+    let count = game.characters.len() + usize::from(game.avatar.is_some());
+    if out.pose_scratch.len() < count {
+        out.pose_scratch.resize_with(count, PoseScratch::default);
     }
     for (key, (c, scratch)) in game
-        .characters
+        .avatar
         .iter()
+        .chain(&game.characters)
         .zip(&mut out.pose_scratch)
         .enumerate()
     {
@@ -30,12 +53,14 @@ pub(super) fn extract_characters(game: &Game, out: &mut ExtractedFrame) {
         let Some(skin) = model.meshes[c.mesh].skinning.as_ref().map(|s| s.skin) else {
             continue;
         };
-        let pose = scratch.pose.get_or_insert_with(|| model.rest_pose());
-        if pose.nodes.len() != model.nodes.len() {
-            *pose = model.rest_pose();
+        let poses = scratch
+            .poses
+            .get_or_insert_with(|| [(); 3].map(|_| model.rest_pose()));
+        if poses[0].nodes.len() != model.nodes.len() {
+            *poses = [(); 3].map(|_| model.rest_pose());
         }
-        model.clips[c.clip].sample_into(c.time, true, pose);
-        scratch.skin.pose(model, skin, pose);
+        blend_layers(model, &c.animator, poses);
+        scratch.skin.pose(model, skin, &poses[1]);
         let start = out.joint_matrices.len();
         out.joint_matrices
             .extend(scratch.skin.joints.iter().map(|j| c.world_from_model * *j));

@@ -397,9 +397,12 @@ pub fn extract_frame(game: &Game, aspect: f32, out: &mut ExtractedFrame) {
     characters::extract_characters(game, out);
 }
 
-/// The player: a capsule with a nose that shows where it faces.
+/// The player without a model: a capsule with a nose that shows where it faces.
 fn extract_player(game: &Game, out: &mut ExtractedFrame) {
     let Some(p) = &game.player else { return };
+    if game.avatar.is_some() {
+        return;
+    }
     let rotation = Quat::from_rotation_y(p.yaw);
     let half = p.half_height + p.radius;
     out.instances.push(ExtractedInstance {

@@ -1,5 +1,6 @@
 //! Simulation state of a running scene and the player's controls. No GPU or web types.
 
+mod animator;
 mod balls;
 mod bodies;
 mod camera;
@@ -14,6 +15,7 @@ mod spring_camera;
 mod surface;
 mod tuning;
 
+pub use animator::{Animator, Gaits, Layer};
 pub use balls::Ball;
 pub use bodies::{add_jelly, BodyError, Deformable};
 pub use camera::{CameraRig, OrbitCamera};
@@ -64,8 +66,11 @@ pub struct Game {
     thrown: Vec<crate::physics::world::BodyHandle>,
     /// Jelly cubes the dropper has added.
     dropped: u32,
-    /// Animated characters.
+    /// Animated characters (standing and walking).
     pub characters: Vec<characters::Character>,
+    /// The player's animated model, when its description names one (drawn instead of the
+    /// capsule).
+    pub avatar: Option<characters::Character>,
 }
 
 impl Game {
@@ -102,9 +107,21 @@ impl Game {
             _ => CameraRig::Orbit(OrbitCamera::from_desc(cam)),
         };
         let initial = scene.dropper.as_ref().map_or(0, |d| d.initial);
-        let characters = characters::add_characters(&scene);
+        let walker_material = bodies::material(&scene.materials.player);
+        let characters =
+            characters::add_characters(&mut world, &scene, walker_material).map_err(|error| {
+                BodyError {
+                    body: "characters".into(),
+                    error,
+                }
+            })?;
+        let avatar = match (&player, &scene.player) {
+            (Some(p), Some(desc)) => characters::avatar(&scene, p, desc),
+            _ => None,
+        };
         let mut game = Self {
             characters,
+            avatar,
             scene,
             world,
             balls,
@@ -182,22 +199,48 @@ impl Game {
                 }
             }
         }
+        self.separate_walkers();
         if let Some(p) = &mut self.player {
             let look = self.camera.target() - self.camera.eye();
             p.control(&self.held, Vec2::new(look.x, look.z), &mut self.world, dt);
         }
         for c in &mut self.characters {
             c.step(dt);
+            c.walk(&mut self.world, dt);
         }
         if let Err(e) = self.world.step(dt) {
             // Only an absurd step fails (the clock never makes one); keep running, never crash.
             log::error!("physics step failed: {e}");
         }
+        for c in &mut self.characters {
+            c.follow(&self.world, dt);
+        }
         if let Some(p) = &mut self.player {
             p.react(&self.world, dt);
+            if let Some(avatar) = &mut self.avatar {
+                avatar.follow_player(p, dt);
+            }
             if let CameraRig::Spring(c) = &mut self.camera {
                 let head = p.feet() + Vec3::Y * (p.height() * c.desc.head);
                 c.step(head, p.motion, &self.world, &self.bodies, dt);
+            }
+        }
+    }
+
+    /// The player and the walking characters bump into each other, pair by pair.
+    fn separate_walkers(&mut self) {
+        for i in 0..self.characters.len() {
+            let (head, tail) = self.characters.split_at_mut(i + 1);
+            let Some(a) = head[i].walker.as_mut() else {
+                continue;
+            };
+            if let Some(p) = self.player.as_mut() {
+                characters::separate(p, &mut a.body);
+            }
+            for c in tail {
+                if let Some(b) = c.walker.as_mut() {
+                    characters::separate(&mut a.body, &mut b.body);
+                }
             }
         }
     }
@@ -296,13 +339,16 @@ impl Game {
         if let CameraRig::Spring(c) = &self.camera {
             h = hash_vec3s(h, [&c.pos, &c.vel]);
         }
-        for c in &self.characters {
+        for c in self.avatar.iter().chain(&self.characters) {
             let place = c.world_from_model.w_axis.truncate();
             let facing = c.world_from_model.z_axis.truncate();
-            h = hash_vec3s(
-                h,
-                [&Vec3::new(c.time, c.speed, c.clip as f32), &place, &facing],
-            );
+            h = hash_vec3s(h, [&place, &facing]);
+            for l in &c.animator.layers {
+                h = hash_vec3s(h, [&Vec3::new(l.time, l.weight, l.clip as f32)]);
+            }
+            if let Some(w) = &c.walker {
+                h = hash_vec3s(h, [&w.body.pos, &w.body.vel]);
+            }
         }
         h
     }

@@ -100,6 +100,11 @@ impl Player {
         self.desc.height
     }
 
+    /// Mass, kg.
+    pub fn mass(&self) -> f32 {
+        self.desc.mass
+    }
+
     /// sRGB colour.
     pub fn color(&self) -> [f32; 3] {
         self.desc.color

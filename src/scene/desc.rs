@@ -54,25 +54,38 @@ pub struct SceneDesc {
     pub materials: super::MaterialsDesc,
 }
 
-/// An animated character: a built-in model playing one of its clips where it stands.
+/// An animated character: a model playing one of its clips where it stands, or walking a
+/// looping path on a capsule of its own (then its clips follow its speed).
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct CharacterDesc {
-    /// A built-in model (`character`).
+    /// A built-in model (`character`) or a glTF file's path, relative to the scene file.
     pub model: String,
     /// Where its feet stand (x, y, z), metres.
     pub position: [f32; 3],
     /// Facing, degrees about +y (0 faces +z).
     #[serde(default)]
     pub yaw_degrees: f32,
-    /// The clip it plays (the character's: `idle`, `walk`, `run`, `jump`).
-    pub clip: String,
+    /// The clip it plays standing (the character's: `idle`, `walk`, `run`, `jump`); a walking
+    /// character (with a `path`) blends idle, walk and run itself.
+    #[serde(default)]
+    pub clip: Option<String>,
     /// Where in the clip it starts, seconds.
     #[serde(default)]
     pub time: f32,
     /// Playback rate, 0..=10 (0 holds the pose).
     #[serde(default = "one")]
     pub speed: f32,
+    /// Waypoints (x, z) it walks to in turn, looping back to the first; empty: it stands.
+    #[serde(default)]
+    pub path: Vec<[f32; 2]>,
+    /// Walking speed along the path, m/s.
+    #[serde(default = "stroll")]
+    pub walk_speed: f32,
+}
+
+fn stroll() -> f32 {
+    1.3
 }
 
 fn one() -> f32 {

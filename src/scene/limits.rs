@@ -15,6 +15,8 @@ pub const MAX_BODIES: usize = 4_096;
 pub const MAX_POINT_LIGHTS: usize = 64;
 /// Animated characters.
 pub const MAX_CHARACTERS: usize = 64;
+/// Most waypoints on one character's path.
+pub const MAX_PATH_POINTS: usize = 256;
 /// Hills on the terrain.
 pub const MAX_HILLS: usize = 256;
 /// Every position stays within this many metres of the origin on each axis (f32 keeps

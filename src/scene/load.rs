@@ -145,31 +145,64 @@ impl Validator<'_> {
         }
         for (i, c) in characters.iter().enumerate() {
             let field = |f: &str| format!("characters[{i}].{f}");
-            let Some(model) = crate::model::builtin_model(&c.model) else {
-                let known: Vec<&str> = crate::model::BUILTIN_MODELS
-                    .iter()
-                    .map(|(n, _)| *n)
-                    .collect();
-                return Err(self.fail(
-                    field("model"),
-                    &format!(
-                        "is `{}`; the built-in models are {}",
-                        c.model,
-                        known.join(", ")
-                    ),
-                ));
-            };
-            if model.clip(&c.clip).is_none() {
-                let clips: Vec<&str> = model.clips.iter().map(|k| k.name.as_str()).collect();
-                return Err(self.fail(
-                    field("clip"),
-                    &format!("is `{}`; `{}` has {}", c.clip, c.model, clips.join(", ")),
-                ));
+            let model = self.model(&field("model"), &c.model)?;
+            match (&c.clip, c.path.is_empty()) {
+                (Some(clip), _) if model.clip(clip).is_none() => {
+                    let clips: Vec<&str> = model.clips.iter().map(|k| k.name.as_str()).collect();
+                    return Err(self.fail(
+                        field("clip"),
+                        &format!("is `{clip}`; `{}` has {}", c.model, clips.join(", ")),
+                    ));
+                }
+                (None, true) => {
+                    return Err(self.fail(
+                        field("clip"),
+                        "is missing: a standing character (no `path`) plays one clip",
+                    ))
+                }
+                (_, false) => {
+                    self.walkable(&field("model"), &c.model, &model)?;
+                    self.at_most(
+                        &field("path"),
+                        c.path.len(),
+                        limits::MAX_PATH_POINTS,
+                        "waypoints",
+                    )?;
+                    for (k, p) in c.path.iter().enumerate() {
+                        self.position(&field(&format!("path[{k}]")), p)?;
+                    }
+                    self.within(&field("walk_speed"), c.walk_speed, 0.1..=10.0)?;
+                }
+                _ => {}
             }
             self.position(&field("position"), &c.position)?;
             self.finite(&field("yaw_degrees"), &[c.yaw_degrees])?;
             self.within(&field("time"), c.time, 0.0..=3600.0)?;
             self.within(&field("speed"), c.speed, 0.0..=10.0)?;
+        }
+        Ok(())
+    }
+
+    /// A model that walks (a walker, the player's avatar) needs a skinned mesh and idle and
+    /// walk clips.
+    fn walkable(
+        &self,
+        field: &str,
+        name: &str,
+        model: &crate::model::Model,
+    ) -> Result<(), SceneError> {
+        if !model.meshes.iter().any(|m| m.skinning.is_some()) {
+            return Err(self.fail(field.into(), &format!("`{name}` has no skinned mesh")));
+        }
+        if crate::game::Gaits::of(model).is_none() {
+            let clips: Vec<&str> = model.clips.iter().map(|k| k.name.as_str()).collect();
+            return Err(self.fail(
+                field.into(),
+                &format!(
+                    "`{name}` has clips {}; a walking character needs `idle` and `walk` (`run` and `jump` are optional)",
+                    if clips.is_empty() { "none".into() } else { clips.join(", ") }
+                ),
+            ));
         }
         Ok(())
     }
@@ -214,7 +247,30 @@ impl Validator<'_> {
             p.slope_limit_degrees,
             0.0..=89.0,
         )?;
-        self.colour("player.color", &p.color)
+        self.colour("player.color", &p.color)?;
+        if let Some(name) = &p.model {
+            let model = self.model("player.model", name)?;
+            self.walkable("player.model", name, &model)?;
+        }
+        Ok(())
+    }
+
+    /// The model a scene names: a built-in one.
+    fn model(
+        &self,
+        field: &str,
+        name: &str,
+    ) -> Result<std::sync::Arc<crate::model::Model>, SceneError> {
+        crate::game::characters::scene_model(self.scene, name).ok_or_else(|| {
+            let known: Vec<&str> = crate::model::BUILTIN_MODELS
+                .iter()
+                .map(|(n, _)| *n)
+                .collect();
+            self.fail(
+                field.into(),
+                &format!("is `{name}`; the built-in models are {}", known.join(", ")),
+            )
+        })
     }
 }
 

@@ -35,6 +35,10 @@ pub struct PlayerDesc {
     /// sRGB colour of the capsule.
     #[serde(default = "default_colour")]
     pub color: [f32; 3],
+    /// A model drawn in place of the capsule (a built-in name or a glTF path): scaled to
+    /// `height`, its idle, walk, run and jump clips follow the player's speed and jumps.
+    #[serde(default)]
+    pub model: Option<String>,
 }
 
 fn default_radius() -> f32 {
