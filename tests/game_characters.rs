@@ -211,3 +211,38 @@ fn a_walker_blocked_by_a_wall_walks_on_to_its_next_waypoint() {
         "stuck at the wall, never gave up on the waypoint behind it"
     );
 }
+
+#[test]
+#[ignore = "known failure (issue 15, contacts that add energy): a kinematic capsule leaning on a \
+            soft jelly squeezes it into the ground; measured -0.05 m and 37 J -> 3.1 kJ"]
+fn a_walker_walking_into_a_soft_blob_neither_crushes_it_nor_drives_it_into_the_ground() {
+    let mut g = game(
+        r#""jellies": [ { "mesh": "jelly", "centre": [0, 0.5, 0], "size": 0.9,
+                          "color": [0.3, 0.7, 0.9], "stiffness": 800 } ],
+        "characters": [ { "model": "character", "position": [0, 0, -3],
+                          "path": [[0, -3], [0, 3]], "walk_speed": 1.5 } ]"#,
+    );
+    let start = g.world.energy();
+    let (mut most, mut lowest) = (start, f32::MAX);
+    for _ in 0..(20.0 / DT) as u32 {
+        step(&mut g, &InputState::default(), 1);
+        most = most.max(g.world.energy());
+        let mesh = g.world.mesh(g.bodies[0].handle).expect("blob");
+        lowest = mesh
+            .particles
+            .pos
+            .iter()
+            .map(|p| p.y)
+            .fold(lowest, f32::min);
+    }
+    let work: f64 = g.characters[0].walker.as_ref().expect("walker").work;
+    println!("blob: energy {start:.1} J -> max {most:.1} J (walker put in {work:.1} J), lowest particle {lowest:.4} m");
+    assert!(
+        lowest > -0.01,
+        "a particle went {lowest:.3} m into the ground"
+    );
+    assert!(
+        most < start + work + 1.0 + 0.01 * start.abs(),
+        "energy rose to {most:.1} J"
+    );
+}

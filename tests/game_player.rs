@@ -143,8 +143,8 @@ fn the_cursor_grabs_a_jelly_and_drags_it_and_f_throws_a_ball() {
     let jelly = g
         .bodies
         .iter()
-        .rposition(|b| b.centre.is_some())
-        .expect("jellies");
+        .position(|b| b.color == [0.55, 0.35, 0.85])
+        .expect("the purple jelly");
     let top = |g: &Game, i: usize| {
         g.world
             .mesh(g.bodies[jelly].handle)

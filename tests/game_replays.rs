@@ -59,8 +59,8 @@ fn climb_jelly(game: &Game) -> (Vec3, f32) {
     let body = game
         .bodies
         .iter()
-        .rfind(|b| b.centre.is_some())
-        .expect("the level has jellies");
+        .find(|b| b.color == [0.55, 0.35, 0.85])
+        .expect("the level's purple jelly");
     let mesh = game.world.mesh(body.handle).expect("a jelly");
     let p = &mesh.particles.pos;
     let centre = p.iter().copied().sum::<Vec3>() / p.len() as f32;

@@ -279,17 +279,16 @@ fn rewrite(glb: &[u8], doc: &serde_json::Value) -> Vec<u8> {
 }
 
 #[test]
-fn the_character_file_is_what_the_generator_writes() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/",
-        "assets/models/character.glb"
-    );
-    let committed = std::fs::read(path).expect("assets/models/character.glb (run `wobble assets`)");
-    assert!(
-        committed == character::character_glb(),
-        "assets/models/character.glb is stale: run `wobble assets`"
-    );
+fn the_model_files_are_what_the_generators_write() {
+    for (repo_path, generate) in wobble::model::GENERATED_MODELS {
+        let path = format!("{}/{repo_path}", env!("CARGO_MANIFEST_DIR"));
+        let committed = std::fs::read(&path)
+            .unwrap_or_else(|e| panic!("{repo_path}: {e} (run `wobble assets`)"));
+        assert!(
+            committed == generate(),
+            "{repo_path} is stale: run `wobble assets`"
+        );
+    }
 }
 
 #[test]

@@ -118,6 +118,13 @@ fn characters_in_three_poses_cast_volumes_on_the_ground_and_the_wall() {
 }
 
 #[test]
+fn a_gltf_jelly_squashed_on_the_ground() {
+    // The project's blob model (split seams, welded by the builder) as it lands: flattened,
+    // its shadow under it and on the wall.
+    check("blob", "blob", 76, (400, 250), STRICT);
+}
+
+#[test]
 fn shadow_maps_and_shadow_volumes_agree_on_the_same_scenes() {
     // The sun's orthographic map and a point light's six faces against the volumes: the same
     // shadows, differing only along their edges (filtered and texel-bound in the maps).

@@ -448,3 +448,31 @@ fn what_a_frame_does_not_need_is_skipped_and_counted() {
     // Ambient, the sun's pass, the overlay resolve and tone mapping.
     assert_eq!(stats.passes, 4);
 }
+
+#[test]
+fn a_character_out_of_view_and_casting_nothing_into_it_is_not_skinned() {
+    // One character in view, one 150 m behind the camera (the sun's shadow falls away from
+    // the view), one just out of view to the left whose shadow the sun throws into it.
+    let json = r#"{ "name": "skinned-culling",
+        "camera": { "eye": [0.0, 1.5, 5.0], "target": [0.0, 0.9, 0.0], "fov_y_degrees": 40.0 },
+        "sun": { "direction": [1.0, -0.35, 0.0], "color": [1, 1, 1], "intensity": 2.0 },
+        "ambient": { "sky": [0.6, 0.7, 0.9], "ground": [0.3, 0.3, 0.3], "intensity": 0.4 },
+        "ground": { "half_size": 200.0, "color": [0.5, 0.5, 0.5], "tile": 1.0 },
+        "characters": [
+          { "model": "character", "position": [0, 0, 0], "clip": "idle" },
+          { "model": "character", "position": [0, 0, 150], "clip": "walk" },
+          { "model": "character", "position": [-6.5, 0, 0], "clip": "run" } ] }"#;
+    let mut headless = headless(1);
+    render(&mut headless, scene(json), 0, (160, 90));
+    let stats = *headless.renderer_mut().stats();
+    println!("{stats:?}");
+    assert_eq!(
+        stats.characters_skinned, 2,
+        "the one in view and the one casting into it"
+    );
+    assert_eq!(stats.characters_skipped, 1, "the one behind the camera");
+    // Only the one in view draws its surface (ambient and the sun's pass); the one to the
+    // left only casts.
+    let per_pass = 3 * 216;
+    assert_eq!(stats.skinned_corners, 2 * per_pass as u64);
+}

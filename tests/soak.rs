@@ -66,6 +66,7 @@ macro_rules! soaks {
 
 soaks! {
     basic: "basic",
+    blob: "blob",
     characters: "characters",
     creases: "creases",
     inside_shadow: "inside-shadow",

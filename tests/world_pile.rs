@@ -72,7 +72,10 @@ fn a_five_cube_tower_thrown_against_a_wall_stays_out_of_it() {
         let cubes: Vec<_> = (0..5)
             .map(|k| {
                 let desc = JellyDesc {
-                    shape: JellyShape::Cube,
+                    shape: Some(JellyShape::Cube),
+                    mesh: None,
+                    node: None,
+                    open: false,
                     centre: [0.0, 0.27 + 0.54 * k as f32, 0.0],
                     size: 0.5,
                     color: [0.5; 3],

@@ -19,7 +19,10 @@ const ENERGY_ROUNDING: f64 = 1e-5;
 /// A game jelly cube of side `size` at `centre`, turned by `turn`, moving at `velocity`.
 fn jelly(world: &mut World, size: f32, centre: Vec3, turn: Quat, velocity: Vec3) -> BodyHandle {
     let desc = JellyDesc {
-        shape: JellyShape::Cube,
+        shape: Some(JellyShape::Cube),
+        mesh: None,
+        node: None,
+        open: false,
         centre: centre.to_array(),
         size,
         color: [0.5; 3],

@@ -111,19 +111,44 @@ function countingResponse(response, report) {
   });
 }
 
-/** A scene option's name and JSON text: built-in names have no text; anything with a `/` or
- *  ending in `.json` is a URL, fetched (relative to the page). */
-async function resolveScene(what, scene, scenes, onProgress) {
+/** A scene option's name, JSON text and model files: built-in names have no text; anything
+ *  with a `/` or ending in `.json` is a URL, fetched (relative to the page), and so are the
+ *  model files it names that are not built in (relative to the scene file). */
+async function resolveScene(what, scene, scenes, builtinModels, onProgress) {
   text(what, scene);
   if (!scene.includes('/') && !scene.endsWith('.json')) {
     oneOf(what, scene, scenes);
-    return { name: scene, text: undefined };
+    return { name: scene, text: undefined, models: undefined };
   }
   const response = await fetch(scene);
   if (!response.ok) throw new Error(`${scene}: HTTP ${response.status}`);
   const total = Number(response.headers.get('content-length') ?? 0);
   const body = await countingResponse(response, (loaded) => onProgress?.({ what: 'scene', loaded, total })).text();
-  return { name: scene, text: body };
+  const base = new URL(scene, document.baseURI);
+  const models = [];
+  for (const file of modelFiles(body, builtinModels)) {
+    const url = new URL(file, base);
+    const reply = await fetch(url);
+    if (!reply.ok) throw new Error(`${scene}: model \`${file}\` (${url}): HTTP ${reply.status}`);
+    const size = Number(reply.headers.get('content-length') ?? 0);
+    const bytes = await countingResponse(reply, (loaded) => onProgress?.({ what: 'model', loaded, total: size })).arrayBuffer();
+    models.push([file, new Uint8Array(bytes)]);
+  }
+  return { name: scene, text: body, models };
+}
+
+/** The model files a scene's JSON names (the player's and characters' `model`, jellies'
+ *  `mesh`) that are not built-in models, each once. Bad JSON names none: the scene's own
+ *  error says what is wrong. */
+function modelFiles(json, builtinModels) {
+  let scene;
+  try { scene = JSON.parse(json); } catch { return []; }
+  const names = [scene?.player?.model];
+  for (const c of Array.isArray(scene?.characters) ? scene.characters : []) names.push(c?.model);
+  for (const j of Array.isArray(scene?.jellies) ? scene.jellies : []) names.push(j?.mesh);
+  const builtin = (n) => builtinModels.includes(n) ||
+    builtinModels.some((m) => n === `assets/models/${m}.glb`);
+  return [...new Set(names.filter((n) => typeof n === 'string' && !builtin(n)))];
 }
 
 /** Starts Wobble in `canvas`; rejects with a readable message when it cannot (no WebGPU, a bad
@@ -160,11 +185,12 @@ export async function mount(canvas, options = {}) {
   }
   if (poisoned) throw new Error(`mount: Wobble stopped after a panic (reload the page): ${poisoned}`);
   const { module, wasm, backend: build } = await loadWobble(onProgress, backend);
-  const { builtinScenes, createGpu, physicsHash, replayHash, sceneHash, startWobble } = module;
+  const { builtinModels, builtinScenes, createGpu, physicsHash, replayHash, sceneHash, startWobble } = module;
   const scenes = builtinScenes();
-  const first = await resolveScene('mount: scene', scene, scenes, onProgress);
+  const models = builtinModels();
+  const first = await resolveScene('mount: scene', scene, scenes, models, onProgress);
   sizeCanvas(canvas, canvas.clientWidth, canvas.clientHeight, window.devicePixelRatio);
-  const app = startWobble(await createGpu(canvas, msaa), first.name, first.text, steps);
+  const app = startWobble(await createGpu(canvas, msaa), first.name, first.text, steps, first.models);
   app.setShadowMode(shadows);
   if (paused) app.setPaused(true);
   let firstFrameMs = null;
@@ -316,9 +342,9 @@ export async function mount(canvas, options = {}) {
     setScene: async (name) => {
       // The last call wins: a slow scene file that arrives after a later call is dropped.
       const ticket = ++sceneTicket;
-      const next = await resolveScene('setScene: name', name, scenes, onProgress);
+      const next = await resolveScene('setScene: name', name, scenes, models, onProgress);
       if (ticket !== sceneTicket) return false;
-      act('setScene').setScene(next.name, next.text);
+      act('setScene').setScene(next.name, next.text, next.models);
       return true;
     },
     /** Plays the replay file at `url` headless in its scene; resolves to the game's state hash,

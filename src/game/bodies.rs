@@ -4,7 +4,9 @@
 use crate::physics::world::{
     BodyHandle, DeformableDesc, DeformableKind, Material, World, WorldError,
 };
-use crate::physics::{build_cloth, build_soft_body, ClothDesc, SoftBodyDesc, SpringKindParams};
+use crate::physics::{
+    build_cloth, build_soft_body, ClothDesc, PhysicsError, SoftBodyDesc, SpringKindParams,
+};
 use crate::scene::{
     shapes, ClothMaterialDesc, ClothSheetDesc, JellyDesc, JellyMaterialDesc, JellyShape,
     NormalMode, SceneDesc, SurfaceDesc,
@@ -61,7 +63,7 @@ impl std::fmt::Display for BodyError {
 impl std::error::Error for BodyError {}
 
 /// Adds one jelly built the game's way (welded shape, springs from `stiffness`, 2 cm skin),
-/// with the default jelly material.
+/// with the default jelly material. A `mesh` jelly needs its scene: see [`add_bodies`].
 pub fn add_jelly(world: &mut World, desc: &JellyDesc) -> Result<Deformable, WorldError> {
     add_jelly_with(world, desc, &JellyMaterialDesc::default())
 }
@@ -73,21 +75,78 @@ pub fn add_jelly_with(
     m: &JellyMaterialDesc,
 ) -> Result<Deformable, WorldError> {
     let shape = match desc.shape {
-        JellyShape::Cube => shapes::cube_grid(3),
-        JellyShape::Ball => shapes::icosphere(2),
+        Some(JellyShape::Ball) => shapes::icosphere(2),
+        Some(JellyShape::Cube) => shapes::cube_grid(3),
+        None => {
+            return Err(WorldError::Physics(PhysicsError::EmptyMesh {
+                vertices: 0,
+                indices: 0,
+            }))
+        }
     };
+    // The built-in shapes span -1..1.
+    build_jelly(
+        world,
+        desc,
+        m,
+        (&shape.positions, &shape.indices),
+        0.5 * desc.size,
+    )
+}
+
+/// A jelly from a model's mesh (the scene has loaded the model): centred on `desc.centre`,
+/// scaled so its largest extent is `desc.size`.
+fn add_mesh_jelly(
+    world: &mut World,
+    scene: &SceneDesc,
+    desc: &JellyDesc,
+) -> Result<Deformable, WorldError> {
+    let mesh = desc
+        .mesh
+        .as_deref()
+        .and_then(|name| scene.model(name))
+        .and_then(|model| crate::scene::jelly_mesh(&model, desc.node.as_deref()));
+    let Some((mut positions, indices)) = mesh else {
+        return add_jelly_with(world, desc, &scene.materials.jelly);
+    };
+    let (lo, hi) = positions.iter().fold(
+        (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+    );
+    let mid = 0.5 * (lo + hi);
+    for p in &mut positions {
+        *p -= mid;
+    }
+    let extent = (hi - lo).max_element().max(f32::MIN_POSITIVE);
+    build_jelly(
+        world,
+        desc,
+        &scene.materials.jelly,
+        (&positions, &indices),
+        desc.size / extent,
+    )
+}
+
+fn build_jelly(
+    world: &mut World,
+    desc: &JellyDesc,
+    m: &JellyMaterialDesc,
+    (positions, indices): (&[Vec3], &[u32]),
+    scale: f32,
+) -> Result<Deformable, WorldError> {
     let k = desc.stiffness;
     let mut body = build_soft_body(
-        &shape.positions,
-        &shape.indices,
+        positions,
+        indices,
         &SoftBodyDesc {
             particle_mass: m.particle_mass,
             centre_mass: m.centre_mass,
             surface: SpringKindParams::new(k, m.damping),
             diagonal: SpringKindParams::new(k, m.damping),
             volume: SpringKindParams::new(k * 0.5, m.damping),
-            scale: desc.size * 0.5,
+            scale,
             translation: Vec3::from_array(desc.centre),
+            require_closed: !desc.open,
             ..SoftBodyDesc::default()
         },
     )?;
@@ -168,12 +227,17 @@ fn cloth(
 pub fn add_bodies(world: &mut World, scene: &SceneDesc) -> Result<Vec<Deformable>, BodyError> {
     let mut list = Vec::with_capacity(scene.jellies.len() + scene.cloths.len());
     for (i, j) in scene.jellies.iter().enumerate() {
-        list.push(
-            add_jelly_with(world, j, &scene.materials.jelly).map_err(|error| BodyError {
-                body: format!("jellies[{i}]"),
-                error,
-            })?,
-        );
+        let jelly = match j.mesh {
+            Some(_) => add_mesh_jelly(world, scene, j),
+            None => add_jelly_with(world, j, &scene.materials.jelly),
+        };
+        list.push(jelly.map_err(|error| BodyError {
+            body: match &j.mesh {
+                Some(mesh) => format!("jellies[{i}] (mesh `{mesh}`)"),
+                None => format!("jellies[{i}]"),
+            },
+            error,
+        })?);
     }
     for (i, c) in scene.cloths.iter().enumerate() {
         list.push(
@@ -204,7 +268,10 @@ mod count_tests {
         for shape in [JellyShape::Cube, JellyShape::Ball] {
             for (size, centre) in [(0.5, [0.0, 1.0, 0.0]), (0.37, [12.3, 4.56, -7.89])] {
                 let desc = JellyDesc {
-                    shape,
+                    shape: Some(shape),
+                    mesh: None,
+                    node: None,
+                    open: false,
                     centre,
                     size,
                     color: [1.0; 3],

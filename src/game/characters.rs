@@ -54,11 +54,6 @@ pub struct Walker {
     pub work: f64,
 }
 
-/// A model a scene names: a built-in one.
-pub fn scene_model(_scene: &SceneDesc, name: &str) -> Option<Arc<Model>> {
-    crate::model::builtin_model(name)
-}
-
 /// The model's first skinned mesh and its height in the bind pose.
 fn skinned_mesh(model: &Model) -> Option<(usize, f32)> {
     let mesh = model.meshes.iter().position(|m| m.skinning.is_some())?;
@@ -94,7 +89,7 @@ pub fn add_characters(
 ) -> Result<Vec<Character>, WorldError> {
     let mut out = Vec::with_capacity(scene.characters.len());
     for c in &scene.characters {
-        let Some(model) = scene_model(scene, &c.model) else {
+        let Some(model) = scene.model(&c.model) else {
             continue;
         };
         let Some((mesh, height)) = skinned_mesh(&model) else {
@@ -156,7 +151,7 @@ fn walker_desc(c: &CharacterDesc, height: f32) -> PlayerDesc {
 
 /// The player's avatar, when its description names a model with idle and walk clips.
 pub fn avatar(scene: &SceneDesc, player: &Player, desc: &PlayerDesc) -> Option<Character> {
-    let model = scene_model(scene, desc.model.as_deref()?)?;
+    let model = scene.model(desc.model.as_deref()?)?;
     let (mesh, height) = skinned_mesh(&model)?;
     let gaits = Gaits::of(&model)?;
     let scale = desc.height / height;

@@ -38,7 +38,10 @@ pub fn jelly_drops(
             let y = base + LAYER * layer as f32;
             let hue = (k % 7) as f32 / 7.0;
             JellyDesc {
-                shape: JellyShape::Cube,
+                shape: Some(JellyShape::Cube),
+                mesh: None,
+                node: None,
+                open: false,
                 centre: [x, y, z],
                 size: CUBE_SIZE,
                 color: [

@@ -14,12 +14,23 @@ mod builtin;
 pub mod character;
 mod error;
 pub mod glb;
+pub mod jelly;
 mod load;
 mod skin;
 
 pub use anim::{Pose, Trs};
-pub use builtin::{builtin_model, BUILTIN_MODELS};
+pub use builtin::{builtin_index, builtin_model, BUILTIN_MODELS};
 pub use error::ModelError;
+
+/// Writes one generated model's file bytes.
+pub type Generator = fn() -> Vec<u8>;
+
+/// The generated model files: their repository paths and generators (`wobble assets` writes
+/// them; a test checks the committed files are byte-identical).
+pub const GENERATED_MODELS: &[(&str, Generator)] = &[
+    (character::CHARACTER_PATH, character::character_glb),
+    (jelly::JELLY_PATH, jelly::jelly_glb),
+];
 pub use load::{load_model, load_model_file, MAX_MODEL_BYTES, NO_RESOURCES};
 pub use skin::{skin_vertices, SkinScratch};
 

@@ -98,6 +98,16 @@ pub enum PhysicsError {
         /// Which arrays disagree.
         what: &'static str,
     },
+    /// A soft body that must be closed is not: an edge has other than two triangles, or the
+    /// two wind it the same way (a flipped face).
+    NotClosed {
+        /// The edge's ends, where the body is built.
+        from: [f32; 3],
+        /// See `from`.
+        to: [f32; 3],
+        /// Triangles on the edge.
+        triangles: usize,
+    },
     /// More spring kinds than the compact kind index can address.
     TooManySpringKinds,
     /// More particles than a `u32` index can address.
@@ -190,6 +200,29 @@ impl fmt::Display for PhysicsError {
             ),
             Self::UnknownSpringKind { kind, count } => {
                 write!(f, "spring kind {kind} does not exist (there are {count} kinds)")
+            }
+            Self::NotClosed {
+                from,
+                to,
+                triangles,
+            } => {
+                let p = |v: &[f32; 3]| format!("({:.4}, {:.4}, {:.4})", v[0], v[1], v[2]);
+                match triangles {
+                    2 => write!(
+                        f,
+                        "the surface has a flipped face: the two triangles on the edge from {} to {} wind it the same way (a closed mesh winds every face the same way round)",
+                        p(from),
+                        p(to)
+                    ),
+                    n => write!(
+                        f,
+                        "the surface is {}: the edge from {} to {} has {n} triangle{} where a closed mesh has exactly 2 (seams closer than the weld tolerance are welded first)",
+                        if *n < 2 { "open" } else { "not manifold" },
+                        p(from),
+                        p(to),
+                        if *n == 1 { "" } else { "s" }
+                    ),
+                }
             }
             Self::InconsistentMesh { what } => write!(
                 f,

@@ -32,6 +32,9 @@ pub struct SoftBodyDesc {
     pub scale: f32,
     /// Translation applied after scaling.
     pub translation: Vec3,
+    /// Refuse a surface that is not closed and consistently wound after welding (a soft body
+    /// with a hole leaks its shape: its volume springs hold nothing there).
+    pub require_closed: bool,
 }
 
 impl Default for SoftBodyDesc {
@@ -46,6 +49,7 @@ impl Default for SoftBodyDesc {
             weld_tolerance: 1e-5,
             scale: 1.0,
             translation: Vec3::ZERO,
+            require_closed: false,
         }
     }
 }
@@ -143,6 +147,9 @@ pub fn build_soft_body(
     let eps = weld_distance(&placed, indices, desc.weld_tolerance)?;
     let (mut vertex_to_particle, particle_pos, unused_vertices) = weld(&placed, indices, eps);
     let triangles = welded_triangles(indices, &vertex_to_particle, &particle_pos)?;
+    if desc.require_closed {
+        check_closed(&triangles, &particle_pos)?;
+    }
 
     let mut mesh = SpringMesh::new();
     let surface_kind = mesh.add_kind(desc.surface)?;
@@ -283,6 +290,28 @@ fn weld(placed: &[Vec3], indices: &[u32], eps: f32) -> (Vec<u32>, Vec<Vec3>, usi
     let map: Vec<u32> = rep.iter().map(|&r| particle_of_rep[r as usize]).collect();
     let unused = map.iter().filter(|&&p| p == u32::MAX).count();
     (map, particle_pos, unused)
+}
+
+/// Every edge has exactly two triangles, which run it in opposite directions.
+fn check_closed(tris: &[[u32; 3]], pos: &[Vec3]) -> Result<(), PhysicsError> {
+    // (lo, hi, runs lo -> hi)
+    let mut half: Vec<(u32, u32, bool)> = Vec::with_capacity(tris.len() * 3);
+    for &[a, b, c] in tris {
+        for (u, v) in [(a, b), (b, c), (c, a)] {
+            half.push((u.min(v), u.max(v), u < v));
+        }
+    }
+    half.sort_unstable();
+    for run in half.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
+        if run.len() != 2 || run[0].2 == run[1].2 {
+            return Err(PhysicsError::NotClosed {
+                from: pos[run[0].0 as usize].to_array(),
+                to: pos[run[0].1 as usize].to_array(),
+                triangles: run.len(),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Maps triangles to welded particles and rejects degenerate and duplicate ones.

@@ -1,19 +1,21 @@
 //! `wobble assets` (writes the project's generated models) and `wobble model` (loads one and
 //! says what is in it).
 
-use crate::model::{character, load_model_file};
+use crate::model::{load_model_file, GENERATED_MODELS};
 use std::path::Path;
 
 /// Writes every generated model into `dir` (the repository's `assets/models` by default).
 pub fn write_assets(dir: &Path) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let name = Path::new(character::CHARACTER_PATH)
-        .file_name()
-        .ok_or("the character path has no file name")?;
-    let path = dir.join(name);
-    let bytes = character::character_glb();
-    std::fs::write(&path, &bytes).map_err(|e| format!("{}: {e}", path.display()))?;
-    println!("wrote {} ({} bytes)", path.display(), bytes.len());
+    for (repo_path, generate) in GENERATED_MODELS {
+        let name = Path::new(repo_path)
+            .file_name()
+            .ok_or_else(|| format!("{repo_path} has no file name"))?;
+        let path = dir.join(name);
+        let bytes = generate();
+        std::fs::write(&path, &bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+        println!("wrote {} ({} bytes)", path.display(), bytes.len());
+    }
     Ok(())
 }
 

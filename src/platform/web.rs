@@ -6,7 +6,7 @@ use crate::app::{App, LoopConfig};
 use crate::extract::ExtractedFrame;
 use crate::game::InputState;
 use crate::render::ShadowMode;
-use crate::scene::{load_scene, parse_scene, SceneDesc};
+use crate::scene::{load_scene, parse_scene_with, SceneDesc};
 use wasm_bindgen::prelude::*;
 
 /// A running Wobble in one canvas: the simulation, and the GPU side while it has one.
@@ -46,13 +46,52 @@ pub(super) fn install_panic_hook() {
     });
 }
 
-/// A built-in scene by name, or the scene JSON `text` fetched from `name` (a URL).
-fn scene_from(name: &str, text: Option<String>) -> Result<SceneDesc, JsError> {
+/// A built-in scene by name, or the scene JSON `text` fetched from `name` (a URL) with the
+/// model files it names, fetched by the page: `models` is an array of `[name, Uint8Array]`
+/// (the name as the scene writes it).
+fn scene_from(
+    name: &str,
+    text: Option<String>,
+    models: Option<js_sys::Array>,
+) -> Result<SceneDesc, JsError> {
     let scene = match text {
-        Some(text) => parse_scene(name, &text),
+        Some(text) => {
+            let files: Vec<(String, Vec<u8>)> = models
+                .iter()
+                .flat_map(|a| a.iter())
+                .filter_map(|pair| {
+                    let pair = js_sys::Array::from(&pair);
+                    let file = pair.get(0).as_string()?;
+                    let bytes = js_sys::Uint8Array::new(&pair.get(1)).to_vec();
+                    Some((file, bytes))
+                })
+                .collect();
+            let mut load = |file: &str| match files.iter().find(|(f, _)| f == file) {
+                Some((_, bytes)) => crate::model::load_model(
+                    &format!("{file} (next to {name})"),
+                    bytes,
+                    crate::model::NO_RESOURCES,
+                ),
+                None => Err(crate::model::ModelError::new(
+                    file,
+                    "the file",
+                    "was not fetched with the scene",
+                )),
+            };
+            parse_scene_with(name, text.as_bytes(), &mut load)
+        }
         None => load_scene(name),
     };
     scene.map_err(|e| JsError::new(&e.to_string()))
+}
+
+/// The built-in model names (a scene's models that are not these are fetched next to it).
+#[wasm_bindgen(js_name = builtinModels)]
+pub fn builtin_models() -> Vec<String> {
+    crate::model::BUILTIN_MODELS
+        .iter()
+        .map(|(name, _)| (*name).to_owned())
+        .collect()
 }
 
 /// The built-in scene names (the page loads only these).
@@ -102,9 +141,10 @@ pub fn start_wobble(
     scene: String,
     scene_text: Option<String>,
     step_limit: Option<f64>,
+    models: Option<js_sys::Array>,
 ) -> Result<Wobble, JsError> {
     install_panic_hook();
-    let desc = scene_from(&scene, scene_text)?;
+    let desc = scene_from(&scene, scene_text, models)?;
     let scene_name = desc.name.clone();
     let mut app =
         App::new(desc, LoopConfig::default()).map_err(|e| JsError::new(&e.to_string()))?;
@@ -187,8 +227,13 @@ impl Wobble {
     /// Switches to another scene (a built-in name, or a URL whose fetched JSON is `text`); on
     /// an error the running scene stays.
     #[wasm_bindgen(js_name = setScene)]
-    pub fn set_scene(&mut self, name: &str, text: Option<String>) -> Result<(), JsError> {
-        let desc = scene_from(name, text)?;
+    pub fn set_scene(
+        &mut self,
+        name: &str,
+        text: Option<String>,
+        models: Option<js_sys::Array>,
+    ) -> Result<(), JsError> {
+        let desc = scene_from(name, text, models)?;
         let scene_name = desc.name.clone();
         let mut app =
             App::new(desc, LoopConfig::default()).map_err(|e| JsError::new(&e.to_string()))?;

@@ -56,4 +56,10 @@ pub struct PassStats {
     pub map_draws: u32,
     /// Debug overlay lines drawn.
     pub overlay_lines: u32,
+    /// Characters skinned this frame (their joints uploaded, drawn in some pass).
+    pub characters_skinned: u32,
+    /// Characters skipped: out of view and casting no shadow into it.
+    pub characters_skipped: u32,
+    /// Triangle corners the skinned surface draws skinned (each pass that draws one counts).
+    pub skinned_corners: u64,
 }

@@ -63,8 +63,10 @@ pub struct Renderer {
     deform_draws: Vec<(usize, u32)>,
     /// Per skinned character (by its key): buffers built on first sight.
     skinned: Vec<Option<SkinGpu>>,
-    /// This frame's characters (keys).
-    skinned_draws: Vec<usize>,
+    /// This frame's skinned characters: key, and whether the view sees it (else it only casts).
+    skinned_draws: Vec<(usize, bool)>,
+    /// Characters the last upload left out: out of view, casting nothing into it.
+    skinned_skipped: u32,
     skin_layout: wgpu::BindGroupLayout,
     /// The terrain's mesh, built when a frame first brings its grid.
     terrain: Option<GpuTerrain>,
@@ -201,6 +203,7 @@ impl Renderer {
             deform_draws: Vec::new(),
             skinned: Vec::new(),
             skinned_draws: Vec::new(),
+            skinned_skipped: 0,
             skin_layout,
             terrain: None,
             terrain_draw: None,
@@ -316,7 +319,11 @@ impl Renderer {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("frame"),
         });
-        self.stats = PassStats::default();
+        self.stats = PassStats {
+            characters_skinned: self.skinned_draws.len() as u32,
+            characters_skipped: self.skinned_skipped,
+            ..PassStats::default()
+        };
         if let Some(t) = &mut self.timer {
             if self.timer_async {
                 // Some adapters (SwiftShader) answer timestamps with zero: such a reading

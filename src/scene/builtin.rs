@@ -24,6 +24,7 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
         "characters",
         include_str!("../../assets/scenes/characters.json"),
     ),
+    ("blob", include_str!("../../assets/scenes/blob.json")),
 ];
 
 pub(super) fn builtin_scene_text(name: &str) -> Option<&'static str> {

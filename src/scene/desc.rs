@@ -45,13 +45,16 @@ pub struct SceneDesc {
     /// The player, if the scene can be played.
     #[serde(default)]
     pub player: Option<PlayerDesc>,
-    /// Animated characters (built-in glTF models) standing in the scene.
+    /// Animated characters (glTF models) standing or walking in the scene.
     #[serde(default)]
     pub characters: Vec<CharacterDesc>,
     /// Material and body constants (friction, masses, damping, shine); each defaults to the
     /// game's own value.
     #[serde(default)]
     pub materials: super::MaterialsDesc,
+    /// The model files the scene names (not built-in ones), loaded with it.
+    #[serde(skip)]
+    pub models: super::SceneModels,
 }
 
 /// An animated character: a model playing one of its clips where it stands, or walking a
@@ -138,11 +141,22 @@ pub enum NormalMode {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct JellyDesc {
-    /// Cube or ball.
-    pub shape: JellyShape,
+    /// Cube or ball (or a `mesh` instead).
+    #[serde(default)]
+    pub shape: Option<JellyShape>,
+    /// A glTF model's mesh instead of a shape: a built-in model (`jelly`) or a file's path,
+    /// relative to the scene file. Its seams are welded; it must be closed unless `open`.
+    #[serde(default)]
+    pub mesh: Option<String>,
+    /// Which of the model's meshes: a mesh's or a node's name (default the first mesh).
+    #[serde(default)]
+    pub node: Option<String>,
+    /// Build the mesh even when it is open or not manifold (it holds its shape less well).
+    #[serde(default)]
+    pub open: bool,
     /// Centre, metres.
     pub centre: [f32; 3],
-    /// Edge length (cube) or diameter (ball), metres.
+    /// Edge length (cube), diameter (ball) or the mesh's largest extent, metres.
     pub size: f32,
     /// sRGB colour.
     pub color: [f32; 3],

@@ -15,6 +15,10 @@ pub const MAX_BODIES: usize = 4_096;
 pub const MAX_POINT_LIGHTS: usize = 64;
 /// Animated characters.
 pub const MAX_CHARACTERS: usize = 64;
+/// Most distinct model files one scene may name.
+pub const MAX_MODEL_FILES: usize = 16;
+/// Most vertices of a jelly built from a model's mesh.
+pub const MAX_JELLY_MESH_VERTICES: usize = 20_000;
 /// Most waypoints on one character's path.
 pub const MAX_PATH_POINTS: usize = 256;
 /// Hills on the terrain.
@@ -80,13 +84,27 @@ pub const fn cloth_counts(width: u32, height: u32) -> BodyCounts {
     }
 }
 
+/// A jelly from a model's mesh at most: a particle per vertex and the centre; per triangle
+/// three edges and a diagonal and a half (each shared with a neighbour: counted whole here);
+/// a volume spring per vertex.
+fn mesh_jelly_counts(scene: &SceneDesc, j: &super::JellyDesc) -> BodyCounts {
+    let (vertices, triangles) = super::models::jelly_mesh_size(scene, j).unwrap_or((0, 0));
+    BodyCounts {
+        particles: vertices + 1,
+        springs: 3 * triangles + triangles * 3 / 2 + vertices,
+    }
+}
+
 /// Everything a scene builds at most (the dropper counted full). Cloth resolutions must already
 /// be checked (at least 2 on each axis).
 pub fn scene_counts(scene: &SceneDesc) -> BodyCounts {
     let jellies = scene
         .jellies
         .iter()
-        .map(|j| jelly_counts(j.shape))
+        .map(|j| match j.shape {
+            Some(shape) => jelly_counts(shape),
+            None => mesh_jelly_counts(scene, j),
+        })
         .fold(BodyCounts::default(), |a, b| a + b);
     let cloths = scene
         .cloths

@@ -22,7 +22,13 @@ pub fn load_scene(name_or_path: &str) -> Result<SceneDesc, SceneError> {
         )
         .map_err(io)?;
         check_size(name_or_path, bytes.len())?;
-        return parse_scene_bytes(name_or_path, &bytes);
+        // Model files it names are read relative to it.
+        let dir = std::path::Path::new(name_or_path)
+            .parent()
+            .unwrap_or(std::path::Path::new(""))
+            .to_path_buf();
+        let mut load = |name: &str| crate::model::load_model_file(&dir.join(name));
+        return parse_scene_with(name_or_path, &bytes, &mut load);
     }
     Err(SceneError::Unknown {
         name: name_or_path.to_owned(),
@@ -54,6 +60,16 @@ pub fn parse_scene(source_name: &str, text: &str) -> Result<SceneDesc, SceneErro
 
 /// [`parse_scene`] on raw bytes (invalid UTF-8 is an error with its line and column).
 pub fn parse_scene_bytes(source_name: &str, bytes: &[u8]) -> Result<SceneDesc, SceneError> {
+    parse_scene_with(source_name, bytes, &mut super::models::no_files)
+}
+
+/// [`parse_scene_bytes`] with the model files the scene names: `load` gets each name that is
+/// not a built-in model, as the scene writes it.
+pub fn parse_scene_with(
+    source_name: &str,
+    bytes: &[u8],
+    load: super::models::ModelLoader,
+) -> Result<SceneDesc, SceneError> {
     check_size(source_name, bytes.len())?;
     let parse_error = |e: serde_json::Error, field: Option<String>| SceneError::Parse {
         source_name: source_name.to_owned(),
@@ -65,13 +81,20 @@ pub fn parse_scene_bytes(source_name: &str, bytes: &[u8]) -> Result<SceneDesc, S
         },
     };
     let mut json = serde_json::Deserializer::from_slice(bytes);
-    let scene: SceneDesc = serde_path_to_error::deserialize(&mut json).map_err(|e| {
+    let mut scene: SceneDesc = serde_path_to_error::deserialize(&mut json).map_err(|e| {
         let field = e.path().to_string();
         // "." is the whole file, "?" a place serde could not name (the end of the file).
         let field = (field != "." && field != "?").then_some(field);
         parse_error(e.into_inner(), field)
     })?;
     json.end().map_err(|e| parse_error(e, None))?;
+    super::models::load_models(&mut scene, load).map_err(|(field, problem)| {
+        SceneError::Invalid {
+            source_name: source_name.to_owned(),
+            field,
+            problem,
+        }
+    })?;
     Validator {
         source_name,
         scene: &scene,
@@ -255,13 +278,13 @@ impl Validator<'_> {
         Ok(())
     }
 
-    /// The model a scene names: a built-in one.
+    /// The model a scene names: a built-in one, or a file loaded with the scene.
     fn model(
         &self,
         field: &str,
         name: &str,
     ) -> Result<std::sync::Arc<crate::model::Model>, SceneError> {
-        crate::game::characters::scene_model(self.scene, name).ok_or_else(|| {
+        self.scene.model(name).ok_or_else(|| {
             let known: Vec<&str> = crate::model::BUILTIN_MODELS
                 .iter()
                 .map(|(n, _)| *n)
@@ -271,6 +294,55 @@ impl Validator<'_> {
                 &format!("is `{name}`; the built-in models are {}", known.join(", ")),
             )
         })
+    }
+
+    /// A jelly is a built-in shape or a model's mesh (one that exists and is not too big).
+    fn jelly_source(&self, i: usize, j: &super::JellyDesc) -> Result<(), SceneError> {
+        let field = |f: &str| format!("jellies[{i}].{f}");
+        let name = match (j.shape, &j.mesh) {
+            (Some(_), None) => {
+                if j.node.is_some() || j.open {
+                    return Err(self.fail(
+                        field(if j.open { "open" } else { "node" }),
+                        "applies to a `mesh` jelly, not a built-in shape",
+                    ));
+                }
+                return Ok(());
+            }
+            (None, Some(name)) => name,
+            (Some(_), Some(_)) => {
+                return Err(self.fail(
+                    field("mesh"),
+                    "and `shape` are both given: a jelly is one or the other",
+                ))
+            }
+            (None, None) => {
+                return Err(self.fail(
+                    field("shape"),
+                    "is missing: give `shape` (cube, ball) or `mesh` (a glTF model)",
+                ))
+            }
+        };
+        let model = self.model(&field("mesh"), name)?;
+        let Some((positions, _)) = super::jelly_mesh(&model, j.node.as_deref()) else {
+            let names = super::models::mesh_names(&model);
+            return Err(match &j.node {
+                Some(node) => self.fail(
+                    field("node"),
+                    &format!(
+                        "is `{node}`, which names no mesh or node with a mesh in `{name}`; its meshes are {}",
+                        if names.is_empty() { "none".to_owned() } else { names.join(", ") }
+                    ),
+                ),
+                None => self.fail(field("mesh"), &format!("`{name}` has no triangle mesh")),
+            });
+        };
+        self.at_most(
+            &field("mesh"),
+            positions.len(),
+            limits::MAX_JELLY_MESH_VERTICES,
+            "vertices",
+        )
     }
 }
 
@@ -559,6 +631,7 @@ impl Validator<'_> {
             self.within(&format!("spheres[{i}].mass"), sp.mass, 1e-3..=1e6)?;
         }
         for (i, j) in s.jellies.iter().enumerate() {
+            self.jelly_source(i, j)?;
             self.position(&format!("jellies[{i}].centre"), &j.centre)?;
             self.length(&format!("jellies[{i}].size"), j.size)?;
             self.colour(&format!("jellies[{i}].color"), &j.color)?;
@@ -723,7 +796,7 @@ mod tests {
             (
                 "model",
                 serde_json::json!("robot"),
-                "`characters[1].model` is `robot`; the built-in models are character",
+                "`characters[1].model` is `robot`, not a built-in model (character, jelly)",
             ),
             (
                 "clip",
@@ -861,7 +934,7 @@ mod tests {
             j["cloths"] = serde_json::Value::Array(vec![sheet; 600]);
         });
         assert!(
-            err.contains("has 9830897 particles") && err.contains("at most 250000"),
+            err.contains("has 9831084 particles") && err.contains("at most 250000"),
             "{err}"
         );
         let err = edited("basic", |j| {

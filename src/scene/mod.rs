@@ -6,6 +6,7 @@ mod error;
 pub mod limits;
 mod load;
 mod materials;
+mod models;
 mod play;
 pub mod shapes;
 mod terrain;
@@ -17,7 +18,8 @@ pub use desc::{
     SunDesc, TerrainDesc, WorldDesc,
 };
 pub use error::SceneError;
-pub use load::{load_scene, parse_scene, parse_scene_bytes};
+pub use load::{load_scene, parse_scene, parse_scene_bytes, parse_scene_with};
 pub use materials::{ClothMaterialDesc, JellyMaterialDesc, MaterialsDesc, SurfaceDesc};
+pub use models::{jelly_mesh, ModelLoader, SceneModels};
 pub use play::{CameraMode, PlayerDesc, SpringDesc};
 pub use terrain::{hill_height, terrain_grid, TerrainGrid};

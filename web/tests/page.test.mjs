@@ -2,6 +2,8 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
+import { copyFileSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { BASE_URL, BIN, FLAGS, NO_WEBGPU_FLAGS, compareImages, openBrowser, waitForStats } from './browser.mjs';
@@ -77,6 +79,78 @@ test('skinned characters in the page match the native capture, shadow volumes in
     const png = await browser.page.locator('#wobble').screenshot();
     console.log(`characters, browser vs native: ${compareWithNative(png, 'characters')}`);
     assert.deepEqual(browser.consoleErrors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('the level with its walkers and the player\'s avatar matches the native capture', async () => {
+  const browser = await openBrowser({ width: 400, height: 240 });
+  try {
+    await browser.page.goto(`${BASE_URL}?scene=level&steps=240&hud=0`);
+    const held = await waitForStats(browser.page, (s) => s.steps === 240);
+    await waitForStats(browser.page, new Function(`return (s) => s.frame >= ${held.frame + 3}`)());
+    const png = await browser.page.locator('#wobble').screenshot();
+    console.log(`level with characters, browser vs native: ${compareWithNative(png, 'level-240')}`);
+    assert.deepEqual(browser.consoleErrors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('a scene URL\'s model files are fetched next to it and give the native state', async () => {
+  // A scene beside a copy of the character (the player's avatar and a walker) and of the blob
+  // (a jelly), under names of their own: the page fetches them relative to the scene.
+  const dir = mkdtempSync(join(tmpdir(), 'wobble-models-'));
+  const root = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
+  copyFileSync(join(root, 'assets/models/character.glb'), join(dir, 'hero.glb'));
+  mkdirSync(join(dir, 'shapes'));
+  copyFileSync(join(root, 'assets/models/jelly.glb'), join(dir, 'shapes', 'gumdrop.glb'));
+  const scene = JSON.parse(readFileSync(join(root, 'assets/scenes/blob.json'), 'utf8'));
+  scene.name = 'models-by-url';
+  scene.jellies[0].mesh = 'shapes/gumdrop.glb';
+  scene.player = { spawn: [1.5, 0, 1.5], model: 'hero.glb' };
+  scene.characters = [{ model: 'hero.glb', position: [-1.5, 0, 0.5], path: [[-1.5, 0.5], [-1.5, -0.8]] }];
+  writeFileSync(join(dir, 'scene.json'), JSON.stringify(scene));
+  const native = execFileSync(BIN, ['hash', '--scene', join(dir, 'scene.json'), '--steps', '120'], { encoding: 'utf8' }).trim();
+  const browser = await openBrowser({ width: 320, height: 200 });
+  const served = [];
+  try {
+    await browser.page.route('**/files/**', (route) => {
+      const path = new URL(route.request().url()).pathname.slice('/files/'.length);
+      served.push(path);
+      route.fulfill({ body: readFileSync(join(dir, path)) });
+    });
+    await browser.page.goto(`${BASE_URL}?scene=${encodeURIComponent('/files/scene.json')}&steps=120&hud=0`);
+    const stats = await waitForStats(browser.page, (s) => s.steps === 120 || s.error !== undefined);
+    assert.equal(stats.error, undefined, stats.error);
+    const hash = await browser.page.evaluate(() => window.wobble.stateHash());
+    console.log(`models by URL: fetched ${served.join(', ')}; state hash page ${hash}, native ${native}`);
+    assert.deepEqual(served.sort(), ['hero.glb', 'scene.json', 'shapes/gumdrop.glb']);
+    assert.equal(hash, native);
+    assert.deepEqual(browser.consoleErrors, []);
+  } finally {
+    await browser.close();
+    rmSync(dir, { recursive: true, force: true });
+  }
+});
+
+test('a scene URL whose model file is missing fails with the file named', async () => {
+  const browser = await openBrowser({ width: 320, height: 200 });
+  try {
+    await browser.page.route('**/files/**', (route) => {
+      const path = new URL(route.request().url()).pathname;
+      if (path.endsWith('scene.json')) {
+        const scene = JSON.parse(readFileSync(join(dirname(fileURLToPath(import.meta.url)), '..', '..', 'assets/scenes/blob.json'), 'utf8'));
+        scene.jellies[0].mesh = 'gone.glb';
+        route.fulfill({ body: JSON.stringify(scene) });
+      } else {
+        route.fulfill({ status: 404, body: 'no' });
+      }
+    });
+    await browser.page.goto(`${BASE_URL}?scene=${encodeURIComponent('/files/scene.json')}&hud=0`);
+    const stats = await waitForStats(browser.page, (s) => s.error !== undefined);
+    assert.match(stats.error, /model `gone\.glb`.*HTTP 404/);
   } finally {
     await browser.close();
   }

@@ -75,7 +75,7 @@ impl Renderer {
         let skinned = self
             .skinned_draws
             .iter()
-            .filter_map(|&key| self.skinned.get(key)?.as_ref().map(|c| c.bounds));
+            .filter_map(|&(key, _)| self.skinned.get(key)?.as_ref().map(|c| c.bounds));
         statics.chain(deforming).chain(skinned)
     }
 
@@ -156,7 +156,7 @@ impl Renderer {
             }
         }
         pass.set_pipeline(&self.maps.skinned_pipeline);
-        for &key in &self.skinned_draws {
+        for &(key, _) in &self.skinned_draws {
             let Some(Some(character)) = self.skinned.get(key) else {
                 continue;
             };

@@ -17,7 +17,14 @@ impl Renderer {
         frame: &ExtractedFrame,
     ) {
         self.skinned_draws.clear();
+        self.skinned_skipped = 0;
+        let frustum = Frustum::from_clip_from_world(frame.camera.clip_from_world);
         for character in &frame.characters {
+            if !needed(frame, &frustum, character.bounds) {
+                // Neither in view nor casting into it: no joints, no draws.
+                self.skinned_skipped += 1;
+                continue;
+            }
             let Some(joints) = frame.joint_matrices.get(character.joints.clone()) else {
                 continue;
             };
@@ -43,12 +50,14 @@ impl Renderer {
                     character.specular,
                     character.bounds,
                 );
-                self.skinned_draws.push(character.key);
+                let (centre, radius) = character.bounds;
+                let seen = frustum.sees_sphere(centre, radius);
+                self.skinned_draws.push((character.key, seen));
             }
         }
     }
 
-    /// Skinned surfaces: ambient pipeline, or the light's when `lit`.
+    /// Skinned surfaces in view: ambient pipeline, or the light's when `lit`.
     pub(super) fn draw_skinned_surfaces(&mut self, pass: &mut wgpu::RenderPass<'_>, lit: bool) {
         if self.skinned_draws.is_empty() {
             return;
@@ -57,11 +66,15 @@ impl Renderer {
             false => &self.pipelines.skinned_ambient,
             true => &self.pipelines.skinned_light,
         });
-        for &key in &self.skinned_draws {
+        for &(key, seen) in &self.skinned_draws {
+            if !seen {
+                continue;
+            }
             if let Some(Some(character)) = self.skinned.get(key) {
                 character.bind(pass);
                 pass.draw_indexed(0..character.surface_indices, 0, 0..1);
                 self.stats.surface_draws += 1;
+                self.stats.skinned_corners += u64::from(character.surface_indices);
             }
         }
     }
@@ -77,7 +90,7 @@ impl Renderer {
             return;
         }
         pass.set_pipeline(&self.pipelines.skinned_volume);
-        for &key in &self.skinned_draws {
+        for &(key, _) in &self.skinned_draws {
             let Some(Some(character)) = self.skinned.get(key) else {
                 continue;
             };
@@ -94,4 +107,16 @@ impl Renderer {
             }
         }
     }
+}
+
+/// Whether a character must be skinned this frame: the view sees it, or one of the lights that
+/// light the view casts its shadow into the view.
+fn needed(frame: &ExtractedFrame, frustum: &Frustum, (centre, radius): (glam::Vec3, f32)) -> bool {
+    frustum.sees_sphere(centre, radius)
+        || frame.lights.iter().take(super::MAX_LIGHTS).any(|l| {
+            l.radiance.max_element() > 0.0
+                && frustum.sees_light(&l.kind)
+                && light_reaches(&l.kind, centre, radius)
+                && frustum.sees_volume(centre, radius, &l.kind)
+        })
 }
