@@ -357,6 +357,8 @@ pub fn soft_body_soup(data: &[u8]) -> Outcome {
         weld_tolerance: p[9],
         scale: p[10],
         translation: Vec3::ZERO,
+        // Half the inputs also go through the closed-surface check.
+        require_closed: positions.len() % 2 == 0,
     };
     let mut body = match build_soft_body(&positions, &indices, &desc) {
         Err(e) => {

@@ -1,5 +1,5 @@
 // The level in the page for two real minutes: frames and steps keep advancing, the wasm memory
-// does not grow after the warm-up and the JS heap (after a forced collection) stays flat.
+// grows by at most one page after the warm-up and the JS heap (after a forced collection) stays flat.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { BASE_URL, openBrowser, waitForStats } from './browser.mjs';
@@ -9,6 +9,9 @@ const RUN_MS = 120000;
 const EVERY_MS = 20000;
 /** JS heap growth allowed over the run (the HUD's and the driver's own bookkeeping). */
 const MAX_HEAP_GROWTH = 1 << 20;
+/** Wasm memory growth allowed after the warm-up: one 64 KiB page, as the native soak allows
+ *  (scratch buffers reach their peak late: a walker first meets the jelly stack after 30 s). */
+const MAX_WASM_GROWTH = 64 << 10;
 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
@@ -36,7 +39,8 @@ test('the level runs two minutes with flat wasm memory and JS heap, frames advan
     for (let i = 1; i < samples.length; i++) {
       assert.ok(samples[i].frame > samples[i - 1].frame, `frames stopped at ${samples[i].at} ms`);
       assert.ok(samples[i].steps > samples[i - 1].steps, `steps stopped at ${samples[i].at} ms`);
-      assert.equal(samples[i].wasm, samples[0].wasm, `wasm memory grew by ${samples[i].at} ms`);
+      assert.ok(samples[i].wasm - samples[0].wasm <= MAX_WASM_GROWTH,
+        `wasm memory grew from ${samples[0].wasm} to ${samples[i].wasm} B by ${samples[i].at} ms`);
     }
     const growth = Math.max(...samples.map((s) => s.heap)) - samples[0].heap;
     assert.ok(growth <= MAX_HEAP_GROWTH, `JS heap grew by ${growth} bytes`);
