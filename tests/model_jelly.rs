@@ -114,10 +114,20 @@ fn open_non_manifold_and_flipped_meshes_are_refused_with_the_edge_named() {
     flipped.swap(1, 2);
     let mut fin: Vec<u32> = CUBE_TRIS.to_vec();
     fin.extend([0, 1, 6]);
+    let mut inside_out = CUBE_TRIS;
+    for t in inside_out.chunks_exact_mut(3) {
+        t.swap(1, 2);
+    }
     for (file, tris, words) in [
-        ("open.glb", open, "is open: the edge from"),
+        // The edge in the file's coordinates (the cube's corners at +-0.5), not the scene's.
+        (
+            "open.glb",
+            open,
+            "is open: the edge from (0.5000, -0.5000, -0.5000)",
+        ),
         ("flipped.glb", &flipped[..], "flipped face"),
         ("fin.glb", &fin[..], "not manifold"),
+        ("inside-out.glb", &inside_out[..], "is inside out"),
     ] {
         std::fs::write(dir.join(file), glb(&[("box", &CUBE, tris)])).expect("write");
         let err = build(&scene_file(&dir, &format!(r#""mesh": "{file}""#), ""))
@@ -198,6 +208,17 @@ fn missing_and_unreachable_model_files_name_the_field_and_the_file() {
     assert!(err.contains("a jelly is one or the other"), "{err}");
     let err = build(&scene_file(&dir, r#""normals": "face""#, "")).expect_err("neither");
     assert!(err.contains("give `shape` (cube, ball) or `mesh`"), "{err}");
+    // A misspelt built-in name is not taken for a file.
+    let err = build(&scene_file(&dir, r#""mesh": "Jelly""#, "")).expect_err("no such model");
+    assert!(
+        err.contains("is `Jelly`, neither a built-in model (character, jelly) nor a .glb"),
+        "{err}"
+    );
+    // All vertices at one point.
+    let point = [[0.25f32, 0.25, 0.25]; 8];
+    std::fs::write(dir.join("point.glb"), glb(&[("dot", &point, &CUBE_TRIS)])).expect("write");
+    let err = build(&scene_file(&dir, r#""mesh": "point.glb""#, "")).expect_err("zero size");
+    assert!(err.contains("is too small to scale to `size`"), "{err}");
 }
 
 #[test]

@@ -118,13 +118,30 @@ fn add_mesh_jelly(
         *p -= mid;
     }
     let extent = (hi - lo).max_element().max(f32::MIN_POSITIVE);
-    build_jelly(
+    let scale = desc.size / extent;
+    let built = build_jelly(
         world,
         desc,
         &scene.materials.jelly,
         (&positions, &indices),
-        desc.size / extent,
-    )
+        scale,
+    );
+    // An edge the builder names is in the scene's coordinates: give it in the file's, so it
+    // can be found in a modelling tool.
+    let centre = Vec3::from_array(desc.centre);
+    let in_file = |p: [f32; 3]| ((Vec3::from_array(p) - centre) / scale + mid).to_array();
+    built.map_err(|e| match e {
+        WorldError::Physics(PhysicsError::NotClosed {
+            from,
+            to,
+            triangles,
+        }) => WorldError::Physics(PhysicsError::NotClosed {
+            from: in_file(from),
+            to: in_file(to),
+            triangles,
+        }),
+        other => other,
+    })
 }
 
 fn build_jelly(

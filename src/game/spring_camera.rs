@@ -82,6 +82,12 @@ impl SpringCamera {
     /// Mouse look and wheel, once per frame: turns the camera about the head, within limits.
     pub fn apply(&mut self, input: &InputState) {
         let input = input.sanitized();
+        if input.look == glam::Vec2::ZERO && input.zoom == 0.0 {
+            // Nothing to do, and recomputing the place from its angles would round it: a frame
+            // without input must leave the state as it is (the page draws a varying number of
+            // frames per step; its state must not depend on them).
+            return;
+        }
         self.length = (self.length * libm::powf(0.9, input.zoom)).clamp(MIN_LENGTH, MAX_LENGTH);
         let offset = self.pos - self.target;
         let dist = offset.length();

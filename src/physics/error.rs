@@ -108,6 +108,11 @@ pub enum PhysicsError {
         /// Triangles on the edge.
         triangles: usize,
     },
+    /// A closed soft body whose triangles all wind the wrong way round: its normals point in.
+    InsideOut {
+        /// The signed volume its winding gives, cubic metres (negative).
+        volume: f64,
+    },
     /// More spring kinds than the compact kind index can address.
     TooManySpringKinds,
     /// More particles than a `u32` index can address.
@@ -224,6 +229,10 @@ impl fmt::Display for PhysicsError {
                     ),
                 }
             }
+            Self::InsideOut { volume } => write!(
+                f,
+                "the surface is inside out: its triangles wind clockwise seen from outside (signed volume {volume:.4} m^3); flip its faces (glTF's front faces wind counter-clockwise)"
+            ),
             Self::InconsistentMesh { what } => write!(
                 f,
                 "mesh arrays disagree in length ({what}); build meshes with SpringMesh's add_* methods"

@@ -311,6 +311,17 @@ fn check_closed(tris: &[[u32; 3]], pos: &[Vec3]) -> Result<(), PhysicsError> {
             });
         }
     }
+    // Consistently wound and closed: the sign of the enclosed volume says which way round.
+    let volume: f64 = tris
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| pos[i as usize].as_dvec3());
+            a.dot(b.cross(c)) / 6.0
+        })
+        .sum();
+    if volume < 0.0 {
+        return Err(PhysicsError::InsideOut { volume });
+    }
     Ok(())
 }
 

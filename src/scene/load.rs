@@ -337,6 +337,21 @@ impl Validator<'_> {
                 None => self.fail(field("mesh"), &format!("`{name}` has no triangle mesh")),
             });
         };
+        let (lo, hi) = positions
+            .iter()
+            .fold((glam::Vec3::MAX, glam::Vec3::MIN), |(lo, hi), p| {
+                (lo.min(*p), hi.max(*p))
+            });
+        let extent = (hi - lo).max_element();
+        if !(extent > 0.0 && extent * crate::physics::MAX_SCALE >= j.size) {
+            return Err(self.fail(
+                field("mesh"),
+                &format!(
+                    "`{name}` is too small to scale to `size` {}: its largest extent is {extent:e} (all its vertices at one point?)",
+                    j.size
+                ),
+            ));
+        }
         self.at_most(
             &field("mesh"),
             positions.len(),
@@ -796,7 +811,7 @@ mod tests {
             (
                 "model",
                 serde_json::json!("robot"),
-                "`characters[1].model` is `robot`, not a built-in model (character, jelly)",
+                "`characters[1].model` is `robot`, neither a built-in model (character, jelly) nor a .glb",
             ),
             (
                 "clip",

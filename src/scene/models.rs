@@ -49,6 +49,20 @@ pub(super) fn load_models(
         if builtin_index(name).is_some() || loaded.contains_key(name) {
             continue;
         }
+        let lower = name.to_ascii_lowercase();
+        if !(lower.ends_with(".glb") || lower.ends_with(".gltf")) {
+            let known: Vec<&str> = crate::model::BUILTIN_MODELS
+                .iter()
+                .map(|(n, _)| *n)
+                .collect();
+            return Err((
+                field,
+                format!(
+                    "is `{name}`, neither a built-in model ({}) nor a .glb or .gltf file",
+                    known.join(", ")
+                ),
+            ));
+        }
         if loaded.len() == super::limits::MAX_MODEL_FILES {
             return Err((
                 field,

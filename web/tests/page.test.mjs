@@ -92,6 +92,10 @@ test('the level with its walkers and the player\'s avatar matches the native cap
     await waitForStats(browser.page, new Function(`return (s) => s.frame >= ${held.frame + 3}`)());
     const png = await browser.page.locator('#wobble').screenshot();
     console.log(`level with characters, browser vs native: ${compareWithNative(png, 'level-240')}`);
+    // The running page's state (its frames feed the spring camera empty input) is the native one.
+    const hash = await browser.page.evaluate(() => window.wobble.stateHash());
+    const native = execFileSync(BIN, ['hash', '--scene', 'level', '--steps', '240'], { encoding: 'utf8' }).trim();
+    assert.equal(hash, native, 'the page\'s level state after 240 steps');
     assert.deepEqual(browser.consoleErrors, []);
   } finally {
     await browser.close();
