@@ -165,7 +165,24 @@ fn refused(name: &str, bytes: &[u8]) -> String {
 fn bad_files_are_refused_with_the_file_the_place_and_the_problem() {
     let good = good_chain();
     let truncated = refused("cut.glb", &good[..good.len() - 40]);
-    assert!(truncated.starts_with("cut.glb: "), "{truncated}");
+    assert!(
+        truncated.starts_with("cut.glb: the file: is ")
+            && truncated.ends_with("the file is cut short"),
+        "{truncated}"
+    );
+    let header = refused("header.glb", &good[..10]);
+    assert!(
+        header.contains("shorter than a .glb's 12-byte header"),
+        "{header}"
+    );
+    // A chunk that runs past the end the header gives.
+    let mut chunk = good.clone();
+    chunk[12..16].copy_from_slice(&(good.len() as u32).to_le_bytes());
+    let chunk = refused("chunk.glb", &chunk);
+    assert!(
+        chunk.contains("chunk 0 at byte 12 says it holds") && chunk.contains("past the file's end"),
+        "{chunk}"
+    );
     let mut magic = good.clone();
     magic[..4].copy_from_slice(b"gLTf");
     let magic = refused("magic.glb", &magic);

@@ -130,11 +130,13 @@ fn open_non_manifold_and_flipped_meshes_are_refused_with_the_edge_named() {
         ("inside-out.glb", &inside_out[..], "is inside out"),
     ] {
         std::fs::write(dir.join(file), glb(&[("box", &CUBE, tris)])).expect("write");
-        let err = build(&scene_file(&dir, &format!(r#""mesh": "{file}""#), ""))
+        let scene = scene_file(&dir, &format!(r#""mesh": "{file}""#), "");
+        let err = build(&scene)
             .err()
             .unwrap_or_else(|| panic!("{file} built"));
+        // The scene file first, then the body, then the problem.
         assert!(
-            err.contains(&format!("jellies[0] (mesh `{file}`)")) && err.contains(words),
+            err.starts_with(&format!("{scene}: jellies[0] (mesh `{file}`)")) && err.contains(words),
             "{file}: {err}"
         );
     }

@@ -23,6 +23,21 @@ const BUILDS = {
 const MOUNT_OPTIONS = ['scene', 'steps', 'shadows', 'msaa', 'keys', 'paused', 'pauseWhenHidden',
   'backend', 'onProgress', 'onFrame', 'onError'];
 
+/** The methods of the handle `mount` resolves to (a test checks the two lists agree). */
+const HANDLE_METHODS = ['stats', 'physicsHash', 'sceneHash', 'stateHash', 'setShadowMode', 'setScene',
+  'replay', 'describeModel', 'dropJellies', 'throwBall', 'reset', 'params', 'setParam', 'setPaused',
+  'step', 'stop', 'destroy', 'debugLoseDevice', 'debugPanic'];
+
+/** A stand-in for the handle when `mount` failed with `text`: `error`, `stats()` giving it, and
+ *  every other method throwing it, so a script calling one learns why (not "not a function"). */
+export function failedHandle(text) {
+  const handle = { error: text, stats: () => ({ error: text }) };
+  for (const name of HANDLE_METHODS.filter((n) => n !== 'stats')) {
+    handle[name] = () => { throw new Error(`${name}: Wobble did not start: ${text}`); };
+  }
+  return Object.freeze(handle);
+}
+
 /** Shows a full-page message instead of a blank canvas. */
 export function showMessage(element, text) {
   element.textContent = text;
@@ -127,14 +142,47 @@ async function resolveScene(what, scene, scenes, builtinModels, onProgress) {
   const base = new URL(scene, document.baseURI);
   const models = [];
   for (const file of modelFiles(body, builtinModels)) {
-    const url = new URL(file, base);
-    const reply = await fetch(url);
-    if (!reply.ok) throw new Error(`${scene}: model \`${file}\` (${url}): HTTP ${reply.status}`);
-    const size = Number(reply.headers.get('content-length') ?? 0);
-    const bytes = await countingResponse(reply, (loaded) => onProgress?.({ what: 'model', loaded, total: size })).arrayBuffer();
-    models.push([file, new Uint8Array(bytes)]);
+    const { bytes, resources } = await fetchModel(new URL(file, base), `${scene}: model \`${file}\``, onProgress);
+    models.push([file, bytes, resources]);
   }
   return { name: scene, text: body, models };
+}
+
+/** A model file's bytes and the buffers it names by URI (a `.gltf`'s neighbouring `.bin`),
+ *  fetched next to it: `{ bytes, resources: [[uri, bytes], ...] }`. `what` starts errors. */
+async function fetchModel(url, what, onProgress) {
+  const reply = await fetch(url);
+  if (!reply.ok) throw new Error(`${what} (${url}): HTTP ${reply.status}`);
+  const size = Number(reply.headers.get('content-length') ?? 0);
+  const counted = countingResponse(reply, (loaded) => onProgress?.({ what: 'model', loaded, total: size }));
+  const bytes = new Uint8Array(await counted.arrayBuffer());
+  const folder = new URL('.', url).href;
+  const resources = [];
+  for (const uri of bufferUris(bytes)) {
+    const at = new URL(uri, url);
+    // As natively: only files in the model's folder (or below), never another site's.
+    if (!at.href.startsWith(folder)) throw new Error(`${what}: buffer \`${uri}\` is outside the model's folder ${folder}`);
+    const part = await fetch(at);
+    if (!part.ok) throw new Error(`${what}: buffer \`${uri}\` (${at}): HTTP ${part.status}`);
+    resources.push([uri, new Uint8Array(await part.arrayBuffer())]);
+  }
+  return { bytes, resources };
+}
+
+/** The buffer URIs a glTF (JSON, or a .glb's JSON chunk) names that are not data URIs. A file
+ *  that does not parse names none: the loader's own error says what is wrong with it. */
+function bufferUris(bytes) {
+  let json = bytes;
+  const glb = bytes.length >= 20 && new TextDecoder().decode(bytes.subarray(0, 4)) === 'glTF';
+  if (glb) {
+    const length = new DataView(bytes.buffer, bytes.byteOffset).getUint32(12, true);
+    json = bytes.subarray(20, 20 + length);
+  }
+  let gltf;
+  try { gltf = JSON.parse(new TextDecoder().decode(json)); } catch { return []; }
+  const buffers = Array.isArray(gltf?.buffers) ? gltf.buffers : [];
+  const uris = buffers.map((b) => b?.uri).filter((u) => typeof u === 'string' && !u.startsWith('data:'));
+  return [...new Set(uris)];
 }
 
 /** The model files a scene's JSON names (the player's and characters' `model`, jellies'
@@ -185,7 +233,9 @@ export async function mount(canvas, options = {}) {
   }
   if (poisoned) throw new Error(`mount: Wobble stopped after a panic (reload the page): ${poisoned}`);
   const { module, wasm, backend: build } = await loadWobble(onProgress, backend);
-  const { builtinModels, builtinScenes, createGpu, physicsHash, replayHash, sceneHash, startWobble } = module;
+  const {
+    builtinModels, builtinScenes, createGpu, describeModel, physicsHash, replayHash, sceneHash, startWobble,
+  } = module;
   const scenes = builtinScenes();
   const models = builtinModels();
   const first = await resolveScene('mount: scene', scene, scenes, models, onProgress);
@@ -354,6 +404,18 @@ export async function mount(canvas, options = {}) {
       const response = await fetch(url);
       if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
       return replayHash(await response.text(), url);
+    },
+    /** Fetches the model file at `url` (with the buffers it names) and parses it as a scene
+     *  would: resolves to `{ summary, fetchMs, parseMs }`, the summary as `wobble model` prints
+     *  it; rejects with the loader's message for a bad file. */
+    describeModel: async (url) => {
+      text('describeModel: url', url);
+      const started = performance.now();
+      const at = new URL(url, document.baseURI);
+      const { bytes, resources } = await fetchModel(at, `describeModel: ${url}`);
+      const fetched = performance.now();
+      const summary = describeModel([url, bytes, resources]);
+      return { summary, fetchMs: fetched - started, parseMs: performance.now() - fetched };
     },
     /** Drops the scene's next batch of jelly cubes (scenes with a dropper, e.g. `pile`);
      *  returns how many were added. */

@@ -138,7 +138,7 @@ pub fn soak(
     }
     let desc = load_scene(scene).map_err(|e| e.to_string())?;
     let dt = desc.world.fixed_dt;
-    let mut game = Game::new(desc).map_err(|e| format!("{scene}: {e}"))?;
+    let mut game = Game::new(desc).map_err(|e| e.to_string())?;
     let per_second = (1.0 / f64::from(dt)).round().max(1.0) as u64;
     let total = (seconds * per_second as f64).round() as u64;
     let first = sample(&game, 0.0);

@@ -74,8 +74,20 @@ pub struct Game {
 }
 
 impl Game {
-    /// Builds the simulation state of a validated scene.
+    /// Builds the simulation state of a validated scene; an error names the scene's source and
+    /// the body (`level.json: jellies[1]: ...`).
     pub fn new(scene: SceneDesc) -> Result<Self, BodyError> {
+        let source = scene.source.clone();
+        Self::build(scene).map_err(|e| match source.is_empty() {
+            true => e,
+            false => BodyError {
+                body: format!("{source}: {}", e.body),
+                error: e.error,
+            },
+        })
+    }
+
+    fn build(scene: SceneDesc) -> Result<Self, BodyError> {
         let (mut world, terrain) = level::build_level(&scene)?;
         let bodies = bodies::add_bodies(&mut world, &scene)?;
         let balls = balls::add_balls(&mut world, &scene)?;

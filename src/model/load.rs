@@ -98,6 +98,44 @@ pub fn load_model_file(path: &std::path::Path) -> Result<Model, ModelError> {
     ))
 }
 
+/// The .glb container: the length its header gives and each chunk's fit, so a cut-short file
+/// says so (the crate's message is only "could not completely read the object").
+fn check_glb_layout(bytes: &[u8]) -> Result<(), String> {
+    let word = |at: usize| {
+        let b = bytes.get(at..at.checked_add(4)?)?;
+        Some(u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize)
+    };
+    let size = bytes.len();
+    let Some(declared) = word(8) else {
+        return Err(format!(
+            "is {size} bytes, shorter than a .glb's 12-byte header: the file is cut short"
+        ));
+    };
+    if declared > size {
+        return Err(format!(
+            "is {size} bytes, and its header says {declared}: the file is cut short"
+        ));
+    }
+    let (mut at, mut index) = (12usize, 0);
+    while at < declared {
+        let (Some(length), Some(_kind)) = (word(at), word(at + 4)) else {
+            return Err(format!(
+                "chunk {index} at byte {at}: its 8-byte header is cut short"
+            ));
+        };
+        match at.checked_add(8).and_then(|a| a.checked_add(length)) {
+            Some(end) if end <= declared => at = end,
+            _ => {
+                return Err(format!(
+                    "chunk {index} at byte {at} says it holds {length} bytes, past the file's end at byte {declared}"
+                ))
+            }
+        }
+        index += 1;
+    }
+    Ok(())
+}
+
 /// Parses glTF 2.0 (`.glb`, or `.gltf` JSON) from `bytes`; `source_name` is in every error;
 /// `resolve` returns the bytes of a buffer the file names by URI (data URIs are decoded here).
 pub fn load_model(
@@ -116,6 +154,9 @@ pub fn load_model(
                 head.join(" ")
             ),
         ));
+    }
+    if binary {
+        check_glb_layout(bytes).map_err(|p| err("the file", p))?;
     }
     // The references the crate's own validation would follow blindly are checked first, on
     // the JSON alone; then the crate validates the rest.

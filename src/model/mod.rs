@@ -160,6 +160,26 @@ pub struct Channel {
 }
 
 impl Model {
+    /// What is in it, in one line: meshes, vertices, triangles, nodes, joints and clips (what
+    /// `wobble model` and the page's `describeModel` print).
+    pub fn summary(&self) -> String {
+        let vertices: usize = self.meshes.iter().map(|m| m.positions.len()).sum();
+        let triangles: usize = self.meshes.iter().map(|m| m.indices.len() / 3).sum();
+        let clips: Vec<String> = self
+            .clips
+            .iter()
+            .map(|c| format!("{} ({:.2} s)", c.name, c.duration))
+            .collect();
+        format!(
+            "{} meshes ({vertices} vertices, {triangles} triangles), {} nodes, {} skins ({} joints), clips: {}",
+            self.meshes.len(),
+            self.nodes.len(),
+            self.skins.len(),
+            self.skins.iter().map(|s| s.joints.len()).sum::<usize>(),
+            clips.join(", "),
+        )
+    }
+
     /// The clip named `name`.
     pub fn clip(&self, name: &str) -> Option<usize> {
         self.clips.iter().position(|c| c.name == name)

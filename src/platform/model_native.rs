@@ -24,22 +24,10 @@ pub fn describe(path: &Path) -> Result<(), String> {
     let start = std::time::Instant::now();
     let model = load_model_file(path).map_err(|e| e.to_string())?;
     let ms = start.elapsed().as_secs_f64() * 1000.0;
-    let vertices: usize = model.meshes.iter().map(|m| m.positions.len()).sum();
-    let triangles: usize = model.meshes.iter().map(|m| m.indices.len() / 3).sum();
     println!(
-        "{}: {} meshes ({vertices} vertices, {triangles} triangles), {} nodes, {} skins ({} joints), \
-         clips: {}; loaded in {ms:.2} ms",
+        "{}: {}; loaded in {ms:.2} ms",
         model.source,
-        model.meshes.len(),
-        model.nodes.len(),
-        model.skins.len(),
-        model.skins.iter().map(|s| s.joints.len()).sum::<usize>(),
-        model
-            .clips
-            .iter()
-            .map(|c| format!("{} ({:.2} s)", c.name, c.duration))
-            .collect::<Vec<_>>()
-            .join(", "),
+        model.summary()
     );
     Ok(())
 }

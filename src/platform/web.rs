@@ -18,6 +18,9 @@ pub struct Wobble {
     shadow_mode: ShadowMode,
     frame: ExtractedFrame,
     input: InputState,
+    /// F presses not yet thrown: one ball a frame, so two taps inside one slow frame are two
+    /// balls (not one), and never two in one place.
+    pending_throws: u32,
     last_ms: Option<f64>,
     rendered_frames: u64,
     scene_name: String,
@@ -46,9 +49,55 @@ pub(super) fn install_panic_hook() {
     });
 }
 
+/// A model file fetched by the page: its name, bytes, and the buffers it names by URI
+/// (a `.gltf`'s neighbouring `.bin`), each `[uri, Uint8Array]` as the file writes the URI.
+struct FetchedModel {
+    file: String,
+    bytes: Vec<u8>,
+    resources: Vec<(String, Vec<u8>)>,
+}
+
+/// `[name, Uint8Array, [[uri, Uint8Array], ...]?]` from the page.
+fn fetched_model(entry: &JsValue) -> Option<FetchedModel> {
+    let entry = js_sys::Array::from(entry);
+    let pairs = |list: JsValue| -> Vec<(String, Vec<u8>)> {
+        if !list.is_object() {
+            return Vec::new();
+        }
+        js_sys::Array::from(&list)
+            .iter()
+            .filter_map(|pair| {
+                let pair = js_sys::Array::from(&pair);
+                Some((
+                    pair.get(0).as_string()?,
+                    js_sys::Uint8Array::new(&pair.get(1)).to_vec(),
+                ))
+            })
+            .collect()
+    };
+    Some(FetchedModel {
+        file: entry.get(0).as_string()?,
+        bytes: js_sys::Uint8Array::new(&entry.get(1)).to_vec(),
+        resources: pairs(entry.get(2)),
+    })
+}
+
+impl FetchedModel {
+    /// Parses it through the one loader natives use too, `source` naming it in errors.
+    fn load(&self, source: &str) -> Result<crate::model::Model, crate::model::ModelError> {
+        crate::model::load_model(source, &self.bytes, |uri| {
+            self.resources
+                .iter()
+                .find(|(u, _)| u == uri)
+                .map(|(_, bytes)| bytes.clone())
+                .ok_or_else(|| format!("`{uri}` was not fetched with the model"))
+        })
+    }
+}
+
 /// A built-in scene by name, or the scene JSON `text` fetched from `name` (a URL) with the
-/// model files it names, fetched by the page: `models` is an array of `[name, Uint8Array]`
-/// (the name as the scene writes it).
+/// model files it names, fetched by the page: `models` is an array of
+/// `[name, Uint8Array, resources]` (the name as the scene writes it; see [`FetchedModel`]).
 fn scene_from(
     name: &str,
     text: Option<String>,
@@ -56,22 +105,13 @@ fn scene_from(
 ) -> Result<SceneDesc, JsError> {
     let scene = match text {
         Some(text) => {
-            let files: Vec<(String, Vec<u8>)> = models
+            let files: Vec<FetchedModel> = models
                 .iter()
                 .flat_map(|a| a.iter())
-                .filter_map(|pair| {
-                    let pair = js_sys::Array::from(&pair);
-                    let file = pair.get(0).as_string()?;
-                    let bytes = js_sys::Uint8Array::new(&pair.get(1)).to_vec();
-                    Some((file, bytes))
-                })
+                .filter_map(|entry| fetched_model(&entry))
                 .collect();
-            let mut load = |file: &str| match files.iter().find(|(f, _)| f == file) {
-                Some((_, bytes)) => crate::model::load_model(
-                    &format!("{file} (next to {name})"),
-                    bytes,
-                    crate::model::NO_RESOURCES,
-                ),
+            let mut load = |file: &str| match files.iter().find(|f| f.file == file) {
+                Some(model) => model.load(&format!("{file} (next to {name})")),
                 None => Err(crate::model::ModelError::new(
                     file,
                     "the file",
@@ -83,6 +123,17 @@ fn scene_from(
         None => load_scene(name),
     };
     scene.map_err(|e| JsError::new(&e.to_string()))
+}
+
+/// What a model file holds (`wobble model` in the page): `[name, bytes, resources]` as a
+/// scene's models are given.
+#[wasm_bindgen(js_name = describeModel)]
+pub fn describe_model(entry: JsValue) -> Result<String, JsError> {
+    let model = fetched_model(&entry).ok_or_else(|| JsError::new("describeModel: no model"))?;
+    let loaded = model
+        .load(&model.file)
+        .map_err(|e| JsError::new(&e.to_string()))?;
+    Ok(loaded.summary())
 }
 
 /// The built-in model names (a scene's models that are not these are fetched next to it).
@@ -159,6 +210,7 @@ pub fn start_wobble(
         gpu: Some(gpu),
         frame: ExtractedFrame::default(),
         input: InputState::default(),
+        pending_throws: 0,
         last_ms: None,
         rendered_frames: 0,
         scene_name,
@@ -242,6 +294,7 @@ impl Wobble {
         self.app = app;
         self.scene_name = scene_name;
         self.last_ms = None;
+        self.pending_throws = 0;
         Ok(())
     }
 
@@ -282,10 +335,11 @@ impl Wobble {
         self.app.game().grab.is_some()
     }
 
-    /// Throws a ball where the camera looks (F), at the next frame.
+    /// Throws a ball where the camera looks (F), at the next frame without one.
     #[wasm_bindgen(js_name = throwBall)]
     pub fn throw_ball(&mut self) {
-        self.input.throw = true;
+        let most = crate::game::MAX_THROWN as u32;
+        self.pending_throws = (self.pending_throws + 1).min(most);
     }
 
     /// The running game's state hash, as hex (changes whenever the simulation does).
@@ -296,6 +350,7 @@ impl Wobble {
 
     /// Starts the scene again (R).
     pub fn reset(&mut self) -> Result<(), JsError> {
+        self.pending_throws = 0;
         self.app.reset().map_err(|e| JsError::new(&e.to_string()))
     }
 
@@ -364,6 +419,10 @@ impl Wobble {
         self.last_ms = Some(now_ms);
         let performance = web_sys::window().and_then(|w| w.performance());
         let start = performance.as_ref().map(|p| p.now());
+        if self.pending_throws > 0 {
+            self.input.throw = true;
+            self.pending_throws -= 1;
+        }
         let steps = self.app.frame(dt, &self.input);
         if let (Some(p), Some(start), true) = (&performance, start, steps > 0) {
             let per_step = (p.now() - start) / f64::from(steps);

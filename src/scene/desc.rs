@@ -55,6 +55,10 @@ pub struct SceneDesc {
     /// The model files the scene names (not built-in ones), loaded with it.
     #[serde(skip)]
     pub models: super::SceneModels,
+    /// Where it was read from (a built-in name, a file or a URL), for the errors of what is
+    /// built from it.
+    #[serde(skip)]
+    pub source: String,
 }
 
 /// An animated character: a model playing one of its clips where it stands, or walking a
@@ -80,11 +84,31 @@ pub struct CharacterDesc {
     #[serde(default = "one")]
     pub speed: f32,
     /// Waypoints (x, z) it walks to in turn, looping back to the first; empty: it stands.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "waypoints")]
     pub path: Vec<[f32; 2]>,
     /// Walking speed along the path, m/s.
     #[serde(default = "stroll")]
     pub walk_speed: f32,
+}
+
+/// `[x, z]` pairs, with an error that says so for anything else (`[x, y, z]` is the usual slip:
+/// walkers keep to the ground, so a waypoint has no height).
+fn waypoints<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<[f32; 2]>, D::Error> {
+    struct Waypoint([f32; 2]);
+    impl<'de> Deserialize<'de> for Waypoint {
+        fn deserialize<E: serde::Deserializer<'de>>(d: E) -> Result<Self, E::Error> {
+            let numbers = Vec::<f32>::deserialize(d)?;
+            match numbers[..] {
+                [x, z] => Ok(Waypoint([x, z])),
+                _ => Err(serde::de::Error::custom(format!(
+                    "has {} numbers; a waypoint is [x, z] on the ground (walkers keep to it: no y)",
+                    numbers.len()
+                ))),
+            }
+        }
+    }
+    let points = Vec::<Waypoint>::deserialize(d)?;
+    Ok(points.into_iter().map(|w| w.0).collect())
 }
 
 fn stroll() -> f32 {

@@ -88,6 +88,7 @@ pub fn parse_scene_with(
         parse_error(e.into_inner(), field)
     })?;
     json.end().map_err(|e| parse_error(e, None))?;
+    scene.source = source_name.to_owned();
     super::models::load_models(&mut scene, load).map_err(|(field, problem)| {
         SceneError::Invalid {
             source_name: source_name.to_owned(),
@@ -192,8 +193,11 @@ impl Validator<'_> {
                         "waypoints",
                     )?;
                     for (k, p) in c.path.iter().enumerate() {
-                        self.position(&field(&format!("path[{k}]")), p)?;
+                        let waypoint = field(&format!("path[{k}]"));
+                        self.position(&waypoint, p)?;
+                        self.on_ground(&waypoint, *p)?;
                     }
+                    self.on_ground(&field("position"), [c.position[0], c.position[2]])?;
                     self.within(&field("walk_speed"), c.walk_speed, 0.1..=10.0)?;
                 }
                 _ => {}
@@ -383,6 +387,19 @@ impl Validator<'_> {
     }
 
     /// A point: finite and within [`limits::MAX_COORDINATE`] of the origin on every axis.
+    /// A place (x, z) a walker goes to is on the ground square: off it, it would walk off the
+    /// edge and fall for ever.
+    fn on_ground(&self, field: &str, [x, z]: [f32; 2]) -> Result<(), SceneError> {
+        let half = self.scene.ground.half_size;
+        match x.abs() <= half && z.abs() <= half {
+            true => Ok(()),
+            false => Err(self.fail(
+                field.to_owned(),
+                &format!("is [{x}, {z}] (x, z), off the ground, which spans -{half}..={half} m in x and z"),
+            )),
+        }
+    }
+
     fn position(&self, field: &str, values: &[f32]) -> Result<(), SceneError> {
         self.finite(field, values)?;
         match values.iter().all(|v| v.abs() <= limits::MAX_COORDINATE) {
@@ -835,6 +852,33 @@ mod tests {
             let err = parse_scene("chars.json", &json.to_string()).unwrap_err();
             assert!(err.to_string().contains(expected), "{err}");
         }
+    }
+
+    #[test]
+    fn a_waypoint_is_x_z_on_the_ground() {
+        let err = edited("level", |j| {
+            j["characters"][0]["path"][1] = serde_json::json!([0.0, 1.0, 2.0])
+        });
+        assert!(
+            err.contains("`characters[0].path[1]`: has 3 numbers; a waypoint is [x, z]"),
+            "{err}"
+        );
+        let err = edited("level", |j| {
+            j["characters"][0]["path"][2] = serde_json::json!([30.0, 1.0])
+        });
+        assert!(
+            err.contains(
+                "`characters[0].path[2]` is [30, 1] (x, z), off the ground, which spans -24..=24 m"
+            ),
+            "{err}"
+        );
+        let err = edited("level", |j| {
+            j["characters"][1]["position"] = serde_json::json!([0.0, 0.0, -25.0])
+        });
+        assert!(
+            err.contains("`characters[1].position` is [0, -25] (x, z), off the ground"),
+            "{err}"
+        );
     }
 
     #[test]

@@ -26,6 +26,9 @@ const BAD_CALLS = [
   ['w.setParam(undefined, 1)', 'setParam: key must be a non-empty string, got undefined'],
   ['w.replay(42)', 'replay: url must be a non-empty string, got 42'],
   ['w.replay("assets/replays/none.json")', 'assets/replays/none.json: HTTP 404'],
+  ['w.describeModel(3)', 'describeModel: url must be a non-empty string, got 3'],
+  ['w.describeModel("assets/models/none.glb")', 'describeModel: assets/models/none.glb ('],
+  ['w.describeModel("assets/scenes/level.json")', 'assets/scenes/level.json: the file:'],
 ];
 
 // mount() with bad options rejects before anything starts.
@@ -106,6 +109,26 @@ test('the API refuses bad values with errors that name them, and nothing changes
     }
     assert.match(mounts.at(-1).message, /mount: the first argument must be a <canvas>/);
     assert.deepEqual(await state(), before, 'a refused mount changed the running demo');
+  } finally {
+    await browser.close();
+  }
+});
+
+test('a page that did not start still has every method, each throwing why', async () => {
+  const browser = await openBrowser({ width: 320, height: 200 });
+  try {
+    await browser.page.goto(`${BASE_URL}?scene=basic&hud=0`);
+    await waitForStats(browser.page, (s) => s.frame >= 1);
+    const live = await browser.page.evaluate(() => Object.keys(window.wobble).sort());
+    await browser.page.goto(`${BASE_URL}?scene=nope&hud=0`);
+    const stats = await waitForStats(browser.page, (s) => s.error !== undefined);
+    const failed = await browser.page.evaluate(() => {
+      let thrown;
+      try { window.wobble.stateHash(); } catch (e) { thrown = e.message; }
+      return { keys: Object.keys(window.wobble).filter((k) => k !== 'error').sort(), thrown };
+    });
+    assert.deepEqual(failed.keys, live, 'the stand-in has the live handle\'s methods');
+    assert.equal(failed.thrown, `stateHash: Wobble did not start: ${stats.error}`);
   } finally {
     await browser.close();
   }

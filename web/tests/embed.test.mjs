@@ -128,8 +128,8 @@ test('two demos on a page run on their own: keys go to the focused one only', as
     await page.keyboard.press('f');
     await waitDemo(page, 'a', new Function(`return (s) => s.balls === ${a0 + 1}`)());
     await focus('b');
+    // Two taps back to back land inside one frame: both are thrown.
     await page.keyboard.press('f');
-    await sleep(200);
     await page.keyboard.press('f');
     await waitDemo(page, 'b', new Function(`return (s) => s.balls === ${b0 + 2}`)());
     assert.equal((await demoStats(page, 'a')).balls, a0 + 1, 'keys for b did not reach a');

@@ -2,13 +2,25 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { copyFileSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { copyFileSync, mkdirSync, mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { BASE_URL, BIN, FLAGS, NO_WEBGPU_FLAGS, compareImages, openBrowser, waitForStats } from './browser.mjs';
 
 const REFERENCE = process.env.WOBBLE_REFERENCE_DIR ?? 'tests/reference';
+
+/** Writes a .glb's content as `name` (a .gltf) in `dir` with its binary chunk in the
+ *  neighbouring file `bin`, named by a percent-encoded URI. */
+function writeGltfWithBuffer(glb, dir, name, bin) {
+  const jsonLength = glb.readUInt32LE(12);
+  const gltf = JSON.parse(glb.subarray(20, 20 + jsonLength).toString('utf8'));
+  const binStart = 20 + jsonLength;
+  const binLength = glb.readUInt32LE(binStart);
+  gltf.buffers[0].uri = encodeURIComponent(bin);
+  writeFileSync(join(dir, name), JSON.stringify(gltf));
+  writeFileSync(join(dir, bin), glb.subarray(binStart + 8, binStart + 8 + binLength));
+}
 
 test('frames advance and the console stays clean', async () => {
   const browser = await openBrowser();
@@ -107,21 +119,22 @@ test('a scene URL\'s model files are fetched next to it and give the native stat
   // (a jelly), under names of their own: the page fetches them relative to the scene.
   const dir = mkdtempSync(join(tmpdir(), 'wobble-models-'));
   const root = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
-  copyFileSync(join(root, 'assets/models/character.glb'), join(dir, 'hero.glb'));
+  // The character as a .gltf whose buffer is a neighbouring file (a URI with a space in it).
+  writeGltfWithBuffer(readFileSync(join(root, 'assets/models/character.glb')), dir, 'hero.gltf', 'hero data.bin');
   mkdirSync(join(dir, 'shapes'));
   copyFileSync(join(root, 'assets/models/jelly.glb'), join(dir, 'shapes', 'gumdrop.glb'));
   const scene = JSON.parse(readFileSync(join(root, 'assets/scenes/blob.json'), 'utf8'));
   scene.name = 'models-by-url';
   scene.jellies[0].mesh = 'shapes/gumdrop.glb';
-  scene.player = { spawn: [1.5, 0, 1.5], model: 'hero.glb' };
-  scene.characters = [{ model: 'hero.glb', position: [-1.5, 0, 0.5], path: [[-1.5, 0.5], [-1.5, -0.8]] }];
+  scene.player = { spawn: [1.5, 0, 1.5], model: 'hero.gltf' };
+  scene.characters = [{ model: 'hero.gltf', position: [-1.5, 0, 0.5], path: [[-1.5, 0.5], [-1.5, -0.8]] }];
   writeFileSync(join(dir, 'scene.json'), JSON.stringify(scene));
   const native = execFileSync(BIN, ['hash', '--scene', join(dir, 'scene.json'), '--steps', '120'], { encoding: 'utf8' }).trim();
   const browser = await openBrowser({ width: 320, height: 200 });
   const served = [];
   try {
     await browser.page.route('**/files/**', (route) => {
-      const path = new URL(route.request().url()).pathname.slice('/files/'.length);
+      const path = decodeURIComponent(new URL(route.request().url()).pathname.slice('/files/'.length));
       served.push(path);
       route.fulfill({ body: readFileSync(join(dir, path)) });
     });
@@ -130,8 +143,39 @@ test('a scene URL\'s model files are fetched next to it and give the native stat
     assert.equal(stats.error, undefined, stats.error);
     const hash = await browser.page.evaluate(() => window.wobble.stateHash());
     console.log(`models by URL: fetched ${served.join(', ')}; state hash page ${hash}, native ${native}`);
-    assert.deepEqual(served.sort(), ['hero.glb', 'scene.json', 'shapes/gumdrop.glb']);
+    assert.deepEqual(served.sort(), ['hero data.bin', 'hero.gltf', 'scene.json', 'shapes/gumdrop.glb']);
     assert.equal(hash, native);
+    assert.deepEqual(browser.consoleErrors, []);
+  } finally {
+    await browser.close();
+    rmSync(dir, { recursive: true, force: true });
+  }
+});
+
+test('the page parses every model as natively, and says how long fetching and parsing took', async () => {
+  // Every committed model, and the character split into a .gltf and its neighbouring .bin.
+  const root = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
+  const dir = mkdtempSync(join(tmpdir(), 'wobble-split-'));
+  const models = readdirSync(join(root, 'assets/models')).filter((f) => f.endsWith('.glb'));
+  writeGltfWithBuffer(readFileSync(join(root, 'assets/models/character.glb')), dir, 'split.gltf', 'split data.bin');
+  const files = [...models.map((f) => [`assets/models/${f}`, join(root, 'assets/models', f)]),
+    ['/files/split.gltf', join(dir, 'split.gltf')]];
+  const browser = await openBrowser({ width: 320, height: 200 });
+  try {
+    await browser.page.route('**/files/**', (route) => {
+      const path = decodeURIComponent(new URL(route.request().url()).pathname.slice('/files/'.length));
+      route.fulfill({ body: readFileSync(join(dir, path)) });
+    });
+    await browser.page.goto(`${BASE_URL}?scene=basic&hud=0`);
+    await waitForStats(browser.page, (s) => s.frame >= 1);
+    for (const [url, path] of files) {
+      const page = await browser.page.evaluate((u) => window.wobble.describeModel(u), url);
+      const native = execFileSync(BIN, ['model', '--input', path], { encoding: 'utf8' }).trim();
+      const [, summary, nativeMs] = native.match(/^.*?: (.*); loaded in ([\d.]+) ms$/);
+      console.log(`${url}: page fetch ${page.fetchMs.toFixed(1)} ms, parse ${page.parseMs.toFixed(1)} ms;` +
+        ` native load ${nativeMs} ms; ${page.summary}`);
+      assert.equal(page.summary, summary, `${url}: the page and native disagree`);
+    }
     assert.deepEqual(browser.consoleErrors, []);
   } finally {
     await browser.close();

@@ -66,12 +66,16 @@ fn main() -> ExitCode {
     }
 }
 
-/// The release `wobble` binary, in `CARGO_TARGET_DIR` when that is set.
-fn native_binary(root: &std::path::Path) -> String {
+/// The cargo profile the test command builds natively: release without LTO (Cargo.toml).
+const TEST_PROFILE: &str = "ci";
+
+/// The `wobble` binary of `profile` (`release`, or the test command's), in `CARGO_TARGET_DIR`
+/// when that is set.
+fn native_binary(root: &std::path::Path, profile: &str) -> String {
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| root.join("target"));
-    target.join("release/wobble").display().to_string()
+    target.join(profile).join("wobble").display().to_string()
 }
 
 /// Criterion, then the spring-rate bench of `web/bench/springs.mjs` over native and both wasm builds.
@@ -89,7 +93,7 @@ fn bench(springs_only: bool) -> Result<(), String> {
     node.current_dir(&root).args([
         "web/bench/springs.mjs",
         "--native",
-        &native_binary(&root),
+        &native_binary(&root, "release"),
         "--out",
         "docs/springs.md",
     ]);
@@ -109,7 +113,7 @@ fn peers(sizes: &str) -> Result<(), String> {
     node.current_dir(&root).args([
         "web/bench/run.mjs",
         "--native",
-        &native_binary(&root),
+        &native_binary(&root, "release"),
         "--url",
         &format!("http://127.0.0.1:{}/", server.port),
         "--out",
@@ -201,7 +205,7 @@ fn play(host: IpAddr, port: u16, no_build: bool) -> Result<(), String> {
 fn soak(seconds: &str) -> Result<(), String> {
     let root = repo_root();
     command::run(command::cargo().args(["build", "--release", "-p", "wobble", "--bin", "wobble"]))?;
-    let mut cmd = std::process::Command::new(native_binary(&root));
+    let mut cmd = std::process::Command::new(native_binary(&root, "release"));
     cmd.args(["soak", "--scene", "all", "--seconds", seconds]);
     let out = cmd
         .output()

@@ -86,7 +86,8 @@ fn cargo_tests(counts: &mut Counts, update_references: bool) -> Result<(), Strin
     // Every test binary runs even after one fails, so one run shows every failure.
     cmd.args([
         "test",
-        "--release",
+        "--profile",
+        crate::TEST_PROFILE,
         "--workspace",
         "--no-fail-fast",
         "--color",
@@ -125,7 +126,10 @@ fn browser_tests(counts: &mut Counts) -> Result<(), String> {
     cmd.current_dir(root.join("web"))
         .args(["--test", "--test-reporter=tap", "tests/"])
         .env("WOBBLE_URL", format!("http://127.0.0.1:{}/", server.port))
-        .env("WOBBLE_BIN", root.join("target/release/wobble"))
+        .env(
+            "WOBBLE_BIN",
+            crate::native_binary(&root, crate::TEST_PROFILE),
+        )
         .env("WOBBLE_OUT", root.join("target/browser"))
         .env("WOBBLE_REFERENCE_DIR", root.join("tests/reference"))
         .env("XDG_RUNTIME_DIR", runtime_dir()?);
@@ -157,11 +161,15 @@ pub fn run(update_references: bool) -> Result<(), String> {
     setup::ensure_wasm_tools(&root)?;
 
     let mut failures: Vec<String> = Vec::new();
+    // Each step runs just before it is reported: the time since the last report is its own.
+    let mut mark = Instant::now();
     let mut step = |name: &str, result: Result<(), String>| {
         println!(
-            "xtask: {name}: {}",
-            if result.is_ok() { "ok" } else { "FAILED" }
+            "xtask: {name}: {} ({:.0} s)",
+            if result.is_ok() { "ok" } else { "FAILED" },
+            mark.elapsed().as_secs_f64()
         );
+        mark = Instant::now();
         if let Err(e) = result {
             failures.push(format!("{name}: {e}"));
         }
@@ -213,7 +221,7 @@ pub fn run(update_references: bool) -> Result<(), String> {
     step("cargo test", cargo_tests(&mut counts, update_references));
     step(
         "native binary",
-        cargo(&["build", "--release", "-p", "wobble"]),
+        cargo(&["build", "--profile", crate::TEST_PROFILE, "-p", "wobble"]),
     );
     let wasm_result = wasm::build(&root);
     let wasm_ok = wasm_result.is_ok();
