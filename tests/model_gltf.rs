@@ -190,7 +190,29 @@ fn bad_files_are_refused_with_the_file_the_place_and_the_problem() {
         magic.contains("must start with the magic `glTF`"),
         "{magic}"
     );
-    assert!(refused("empty.glb", &[]).starts_with("empty.glb: the file: "));
+    assert_eq!(
+        refused("empty.glb", &[]),
+        "empty.glb: the file: is empty (0 bytes)"
+    );
+    // A clip's last key past an hour.
+    let doc = glb_json(&good);
+    let input = doc["animations"][0]["samplers"][0]["input"]
+        .as_u64()
+        .expect("input") as usize;
+    let accessor = &doc["accessors"][input];
+    let view = &doc["bufferViews"][accessor["bufferView"].as_u64().expect("view") as usize];
+    let count = accessor["count"].as_u64().expect("count") as usize;
+    let at = view["byteOffset"].as_u64().unwrap_or(0) as usize
+        + accessor["byteOffset"].as_u64().unwrap_or(0) as usize
+        + 4 * (count - 1);
+    let json_len = u32::from_le_bytes([good[12], good[13], good[14], good[15]]) as usize;
+    let mut long = good.clone();
+    long[28 + json_len + at..32 + json_len + at].copy_from_slice(&1e9f32.to_le_bytes());
+    let long = refused("long.glb", &long);
+    assert!(
+        long.contains("its last key is at 1000000000 s; a clip is at most 3600 s"),
+        "{long}"
+    );
 
     // An accessor whose range runs past its view.
     let mut doc = glb_json(&good);
@@ -268,6 +290,21 @@ fn bad_files_are_refused_with_the_file_the_place_and_the_problem() {
         (
             &|d: &mut serde_json::Value| d["asset"]["version"] = json!("3.0"),
             "asset.version: is `3.0`; only glTF 2.x is read",
+        ),
+        (
+            &|d: &mut serde_json::Value| d["nodes"][1]["children"] = json!([1]),
+            "nodes[1]: is its own child",
+        ),
+        (
+            &|d: &mut serde_json::Value| {
+                let node = d["nodes"][0].as_object_mut().expect("node");
+                for key in ["translation", "rotation", "scale"] {
+                    node.remove(key);
+                }
+                let flat = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+                node.insert("matrix".into(), json!(flat));
+            },
+            "nodes[0]: its matrix does not split into translation, rotation and scale (it is singular",
         ),
     ] {
         let mut doc = glb_json(&good);

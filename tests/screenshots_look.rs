@@ -471,8 +471,11 @@ fn a_character_out_of_view_and_casting_nothing_into_it_is_not_skinned() {
         "the one in view and the one casting into it"
     );
     assert_eq!(stats.characters_skipped, 1, "the one behind the camera");
-    // Only the one in view draws its surface (ambient and the sun's pass); the one to the
-    // left only casts.
-    let per_pass = 3 * 216;
-    assert_eq!(stats.skinned_corners, 2 * per_pass as u64);
+    // Only the one in view draws its surface (ambient and the sun's pass); both draw their
+    // shadow volumes (the one to the left only casts).
+    let model = wobble::model::builtin_model("character").expect("built in");
+    let mesh = wobble::render::skinned::skin_vertices_of(&model.meshes[0]);
+    let (surface, volume) = (mesh.cap_indices as u64, mesh.indices.len() as u64);
+    assert_eq!(surface, 3 * 216);
+    assert_eq!(stats.skinned_corners, 2 * surface + 2 * volume);
 }

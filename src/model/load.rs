@@ -8,6 +8,9 @@ use base64::Engine as _;
 use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
 use gltf::accessor::DataType;
 
+/// The longest clip read, seconds (an hour, as a scene's `time`).
+pub const MAX_CLIP_SECONDS: f32 = 3600.0;
+
 /// A resolver for files without neighbouring resources (`.glb`, or `.gltf` with data URIs).
 pub const NO_RESOURCES: fn(&str) -> Result<Vec<u8>, String> =
     |uri| Err(format!("no file `{uri}` was given with the model"));
@@ -145,6 +148,9 @@ pub fn load_model(
 ) -> Result<Model, ModelError> {
     let err = |place: &str, problem: String| ModelError::new(source_name, place, problem);
     let binary = bytes.starts_with(b"glTF");
+    if bytes.is_empty() {
+        return Err(err("the file", "is empty (0 bytes)".into()));
+    }
     if source_name.ends_with(".glb") && !binary {
         let head: Vec<String> = bytes.iter().take(4).map(|b| format!("{b:02x}")).collect();
         return Err(err(
@@ -266,25 +272,30 @@ fn read_nodes(doc: &gltf::Document, source_name: &str) -> Result<Vec<ModelNode>,
             .chain(rest.rotation.to_array())
             .chain(rest.scale.to_array());
         if values.into_iter().any(|v| !v.is_finite()) {
-            return Err(ModelError::new(
-                source_name,
-                place,
-                "its transform is not finite",
-            ));
+            let problem = match n.transform() {
+                gltf::scene::Transform::Matrix { matrix }
+                    if matrix.iter().flatten().all(|v| v.is_finite()) =>
+                {
+                    "its matrix does not split into translation, rotation and scale (it is singular: a scale of 0 on some axis)"
+                }
+                _ => "its transform is not finite",
+            };
+            return Err(ModelError::new(source_name, place, problem));
         }
         for child in n.children() {
             let c = &mut nodes[child.index()];
-            if c.parent.is_some() || child.index() == n.index() {
-                return Err(ModelError::new(
-                    source_name,
-                    place,
-                    format!(
-                        "node {} has two parents (the hierarchy must be a tree)",
-                        child.index()
-                    ),
-                ));
-            }
-            c.parent = Some(n.index());
+            let problem = match (child.index() == n.index(), c.parent.is_some()) {
+                (true, _) => "is its own child (the hierarchy must be a tree)".to_owned(),
+                (false, true) => format!(
+                    "node {} has two parents (the hierarchy must be a tree)",
+                    child.index()
+                ),
+                (false, false) => {
+                    c.parent = Some(n.index());
+                    continue;
+                }
+            };
+            return Err(ModelError::new(source_name, place, problem));
         }
     }
     // A cycle leaves nodes no root reaches.
@@ -787,6 +798,12 @@ impl Reader<'_> {
             let times = self.floats(&format!("{place} input"), &sampler.input(), 1)?;
             if times.is_empty() || times.windows(2).any(|w| w[1] <= w[0]) || times[0] < 0.0 {
                 return Err(self.err(&place, "its key times must be non-negative and increasing"));
+            }
+            if let Some(&last) = times.last().filter(|&&t| t > MAX_CLIP_SECONDS) {
+                return Err(self.err(
+                    &place,
+                    &format!("its last key is at {last} s; a clip is at most {MAX_CLIP_SECONDS} s"),
+                ));
             }
             let width = if property == Property::Rotation { 4 } else { 3 };
             let raw = self.floats(&format!("{place} output"), &sampler.output(), width)?;

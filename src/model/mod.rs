@@ -176,7 +176,11 @@ impl Model {
             self.nodes.len(),
             self.skins.len(),
             self.skins.iter().map(|s| s.joints.len()).sum::<usize>(),
-            clips.join(", "),
+            if clips.is_empty() {
+                "none".to_owned()
+            } else {
+                clips.join(", ")
+            },
         )
     }
 

@@ -60,6 +60,7 @@ pub struct PassStats {
     pub characters_skinned: u32,
     /// Characters skipped: out of view and casting no shadow into it.
     pub characters_skipped: u32,
-    /// Triangle corners the skinned surface draws skinned (each pass that draws one counts).
+    /// Triangle corners the GPU skins: surfaces, shadow volumes and shadow-map depth, each
+    /// pass that draws a character counted.
     pub skinned_corners: u64,
 }

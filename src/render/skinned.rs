@@ -70,18 +70,17 @@ pub struct SkinMesh {
 
 /// The skinned volume mesh of `mesh`: every cap corner with its triangle's three corners.
 pub fn skin_vertices_of(mesh: &ModelMesh) -> SkinMesh {
-    let (volume, closed) =
-        match ShadowVolumeMesh::build(&mesh.positions, &mesh.indices, Sidedness::Closed) {
-            Ok(v) => (v, true),
-            Err(e) => {
-                log::warn!("{} casts no shadow volume: {e}", mesh.name);
-                (
-                    ShadowVolumeMesh::build(&mesh.positions, &mesh.indices, Sidedness::TwoSided)
-                        .unwrap_or_default(),
-                    false,
-                )
-            }
-        };
+    let build = |sidedness| ShadowVolumeMesh::build(&mesh.positions, &mesh.indices, sidedness);
+    let (volume, closed) = match build(Sidedness::Closed) {
+        Ok(v) => (v, true),
+        Err(e) => {
+            log::warn!("{} casts no shadow volume: {e}", mesh.name);
+            // A surface the volume builder refuses (faces shared by two touching parts,
+            // say) is still drawn, as its bare triangles.
+            let v = build(Sidedness::TwoSided).unwrap_or_else(|_| bare_triangles(mesh));
+            (v, false)
+        }
+    };
     let rigid = ([0u16; 4], [1.0f32, 0.0, 0.0, 0.0]);
     let skin = |i: usize| match &mesh.skinning {
         Some(s) => (s.joints[i], s.weights[i]),
@@ -110,6 +109,18 @@ pub fn skin_vertices_of(mesh: &ModelMesh) -> SkinMesh {
         cap_indices: volume.cap_triangles * 3,
         closed,
         sources: volume.corner_sources,
+    }
+}
+
+/// The mesh's triangles alone, as cap corners: no edge quads, so no volume.
+fn bare_triangles(mesh: &ModelMesh) -> ShadowVolumeMesh {
+    let corner_sources: Vec<u32> = mesh.indices.clone();
+    ShadowVolumeMesh {
+        indices: (0..corner_sources.len() as u32).collect(),
+        cap_triangles: corner_sources.len() / 3,
+        cap_sources: (0..(corner_sources.len() / 3) as u32).collect(),
+        corner_sources,
+        ..ShadowVolumeMesh::default()
     }
 }
 
@@ -211,4 +222,44 @@ pub fn skin_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
             count: None,
         }],
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two boxes, one standing on the other: their shared face is in both, so its rim edges
+    /// have four triangles and no volume builds, closed or two-sided.
+    #[test]
+    fn touching_parts_are_drawn_without_a_volume() {
+        const BOX: [u32; 36] = [
+            0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4, 1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7,
+            6, 3, 0, 4, 3, 4, 7,
+        ];
+        let corners = |y: f32| {
+            [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]
+                .into_iter()
+                .map(move |[x, z]| Vec3::new(x, y, z))
+        };
+        let positions: Vec<Vec3> = [0.0, 1.0, 1.0, 2.0].into_iter().flat_map(corners).collect();
+        let indices: Vec<u32> = BOX
+            .iter()
+            .copied()
+            .chain(BOX.iter().map(|i| i + 8))
+            .collect();
+        let stack = ModelMesh {
+            name: "stack".into(),
+            normals: vec![Vec3::Y; positions.len()],
+            positions,
+            uvs: None,
+            colors: None,
+            indices,
+            skinning: None,
+            node: 0,
+        };
+        let mesh = skin_vertices_of(&stack);
+        assert!(!mesh.closed);
+        assert_eq!(mesh.cap_indices, 72, "all 24 triangles drawn");
+        assert_eq!(mesh.vertices.len(), 72);
+    }
 }

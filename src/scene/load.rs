@@ -170,20 +170,23 @@ impl Validator<'_> {
         for (i, c) in characters.iter().enumerate() {
             let field = |f: &str| format!("characters[{i}].{f}");
             let model = self.model(&field("model"), &c.model)?;
+            self.skinned(&field("model"), &c.model, &model)?;
             match (&c.clip, c.path.is_empty()) {
                 (Some(clip), _) if model.clip(clip).is_none() => {
                     let clips: Vec<&str> = model.clips.iter().map(|k| k.name.as_str()).collect();
+                    let has = match clips.is_empty() {
+                        true => "no clips".to_owned(),
+                        false => format!("clips {}", clips.join(", ")),
+                    };
                     return Err(self.fail(
                         field("clip"),
-                        &format!("is `{clip}`; `{}` has {}", c.model, clips.join(", ")),
+                        &format!("is `{clip}`; `{}` has {has}", c.model),
                     ));
                 }
-                (None, true) => {
-                    return Err(self.fail(
-                        field("clip"),
-                        "is missing: a standing character (no `path`) plays one clip",
-                    ))
-                }
+                (None, true) => return Err(self.fail(
+                    field("clip"),
+                    "is missing: a standing character (no `path`, or an empty one) plays one clip",
+                )),
                 (_, false) => {
                     self.walkable(&field("model"), &c.model, &model)?;
                     self.at_most(
@@ -210,6 +213,22 @@ impl Validator<'_> {
         Ok(())
     }
 
+    /// A character draws its first skinned mesh (meshes without a skin are not drawn).
+    fn skinned(
+        &self,
+        field: &str,
+        name: &str,
+        model: &crate::model::Model,
+    ) -> Result<(), SceneError> {
+        match model.meshes.iter().any(|m| m.skinning.is_some()) {
+            true => Ok(()),
+            false => Err(self.fail(
+                field.into(),
+                &format!("`{name}` has no skinned mesh: a character draws a skinned mesh (a jelly's `mesh` takes any)"),
+            )),
+        }
+    }
+
     /// A model that walks (a walker, the player's avatar) needs a skinned mesh and idle and
     /// walk clips.
     fn walkable(
@@ -218,9 +237,7 @@ impl Validator<'_> {
         name: &str,
         model: &crate::model::Model,
     ) -> Result<(), SceneError> {
-        if !model.meshes.iter().any(|m| m.skinning.is_some()) {
-            return Err(self.fail(field.into(), &format!("`{name}` has no skinned mesh")));
-        }
+        self.skinned(field, name, model)?;
         if crate::game::Gaits::of(model).is_none() {
             let clips: Vec<&str> = model.clips.iter().map(|k| k.name.as_str()).collect();
             return Err(self.fail(
@@ -833,7 +850,7 @@ mod tests {
             (
                 "clip",
                 serde_json::json!("dance"),
-                "`characters[1].clip` is `dance`; `character` has idle, walk, run, jump",
+                "`characters[1].clip` is `dance`; `character` has clips idle, walk, run, jump",
             ),
             (
                 "position",
@@ -846,6 +863,11 @@ mod tests {
                 "`characters[1].speed` must be within 0..=10",
             ),
             ("time", serde_json::json!(-0.5), "`characters[1].time`"),
+            (
+                "model",
+                serde_json::json!("jelly"),
+                "`characters[1].model` `jelly` has no skinned mesh",
+            ),
         ] {
             let mut json: serde_json::Value = serde_json::from_str(base).expect("valid json");
             json["characters"][1][field] = value;

@@ -91,8 +91,8 @@ pub fn render_bench(options: &BenchOptions) -> Result<String, String> {
             " unavailable (no TIMESTAMP_QUERY)"
         }
     );
-    out.push_str("| scene | shadows | triangles | volume caps | volume quads | lit screens | ambient | shadow maps | lights | overlay + resolve | tonemap | GPU total | wall per frame |\n");
-    out.push_str("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    out.push_str("| scene | shadows | triangles | skinned corners (characters) | volume caps | volume quads | lit screens | ambient | shadow maps | lights | overlay + resolve | tonemap | GPU total | wall per frame |\n");
+    out.push_str("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     let target = headless
         .ctx
         .device
@@ -152,14 +152,20 @@ pub fn render_bench(options: &BenchOptions) -> Result<String, String> {
             }
             let (tris, caps, quads) = geometry(&headless, &frame);
             // Light passes' scissored area in full screens (the sun is always one).
-            let lit = headless.renderer.stats().light_pixels as f64 / f64::from(w * h);
+            let stats = headless.renderer.stats();
+            let lit = stats.light_pixels as f64 / f64::from(w * h);
+            // Corners the GPU skins per frame, over every pass that draws a character.
+            let skinned = format!(
+                "{} ({} skinned, {} skipped)",
+                stats.skinned_corners, stats.characters_skinned, stats.characters_skipped
+            );
             let mut cell = |k: &str| match passes.get_mut(k) {
                 Some(v) => format!("{:.2}", median(v)),
                 None => "-".into(),
             };
             let _ = writeln!(
                 out,
-                "| {} | {} | {tris} | {} | {} | {lit:.2} | {} | {} | {} | {} | {} | {} | {:.2} |",
+                "| {} | {} | {tris} | {skinned} | {} | {} | {lit:.2} | {} | {} | {} | {} | {} | {} | {:.2} |",
                 name,
                 mode.name(),
                 if mode == ShadowMode::Volumes {

@@ -164,6 +164,7 @@ impl Renderer {
                 character.bind(&mut pass);
                 pass.draw_indexed(0..character.surface_indices, 0, 0..1);
                 self.stats.map_draws += 1;
+                self.stats.skinned_corners += u64::from(character.surface_indices);
             }
         }
         self.stats.passes += 1;

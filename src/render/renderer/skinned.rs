@@ -102,6 +102,7 @@ impl Renderer {
                 character.bind(pass);
                 pass.draw_indexed(0..count, 0, 0..1);
                 self.stats.volume_draws += 1;
+                self.stats.skinned_corners += u64::from(count);
             } else {
                 self.stats.volumes_culled += 1;
             }
