@@ -454,3 +454,29 @@ fn a_deep_hierarchy_loads_in_linear_time() {
     assert_eq!(model.order.len(), 20_000);
     assert_eq!(model.nodes[19_999].parent, Some(19_998));
 }
+
+#[test]
+fn a_character_draws_every_primitive_of_its_skinned_mesh() {
+    // The character as an exporter with two materials writes it: its triangles in two
+    // primitives of one mesh, on one node and skin.
+    let mut model = load("character.glb", &character::character_glb()).expect("loads");
+    let whole = model.meshes[0].clone();
+    let half = whole.indices.len() / 6 * 3;
+    let (mut top, mut rest) = (whole.clone(), whole.clone());
+    top.indices.truncate(half);
+    rest.indices.drain(..half);
+    rest.colors = None;
+    model.meshes = vec![top, rest];
+    let joined = model.joined_skinned(0).expect("skinned");
+    assert_eq!(joined.indices.len(), whole.indices.len(), "every triangle");
+    assert_eq!(joined.positions.len(), 2 * whole.positions.len());
+    let colors = joined.colors.as_ref().expect("colours kept");
+    assert_eq!(
+        colors[whole.positions.len()],
+        glam::Vec4::ONE,
+        "white where none"
+    );
+    let drawn = wobble::render::skinned::skin_vertices_of(&joined);
+    assert_eq!(drawn.cap_indices, whole.indices.len());
+    assert!(drawn.closed, "the two halves close the body again");
+}

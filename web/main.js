@@ -414,7 +414,12 @@ export async function mount(canvas, options = {}) {
       const at = new URL(url, document.baseURI);
       const { bytes, resources } = await fetchModel(at, `describeModel: ${url}`);
       const fetched = performance.now();
-      const summary = describeModel([url, bytes, resources]);
+      let summary;
+      try {
+        summary = describeModel([url, bytes, resources]);
+      } catch (error) {
+        throw new Error(`describeModel: ${error?.message ?? error}`);
+      }
       return { summary, fetchMs: fetched - started, parseMs: performance.now() - fetched };
     },
     /** Drops the scene's next batch of jelly cubes (scenes with a dropper, e.g. `pile`);

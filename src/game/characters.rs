@@ -54,10 +54,12 @@ pub struct Walker {
     pub work: f64,
 }
 
-/// The model's first skinned mesh and its height in the bind pose.
+/// The model's first skinned mesh (drawn with the primitives that share its node and skin:
+/// [`Model::joined_skinned`]) and their height in the bind pose.
 fn skinned_mesh(model: &Model) -> Option<(usize, f32)> {
     let mesh = model.meshes.iter().position(|m| m.skinning.is_some())?;
-    let (lo, hi) = model.meshes[mesh]
+    let (lo, hi) = model
+        .joined_skinned(mesh)?
         .positions
         .iter()
         .fold((f32::MAX, f32::MIN), |(lo, hi), p| {

@@ -802,7 +802,7 @@ impl Reader<'_> {
             if let Some(&last) = times.last().filter(|&&t| t > MAX_CLIP_SECONDS) {
                 return Err(self.err(
                     &place,
-                    &format!("its last key is at {last} s; a clip is at most {MAX_CLIP_SECONDS} s"),
+                    format!("its last key is at {last} s; a clip is at most {MAX_CLIP_SECONDS} s"),
                 ));
             }
             let width = if property == Property::Rotation { 4 } else { 3 };

@@ -184,6 +184,56 @@ impl Model {
         )
     }
 
+    /// The primitives drawn by mesh `first`'s node with its skin, joined into one mesh (an
+    /// exporter writes one primitive per material): what a character draws. Colours missing
+    /// from some primitives are white; UVs are dropped (nothing skinned samples them).
+    pub fn joined_skinned(&self, first: usize) -> Option<ModelMesh> {
+        let head = self.meshes.get(first)?;
+        let skin = head.skinning.as_ref()?.skin;
+        let parts: Vec<&ModelMesh> = self
+            .meshes
+            .iter()
+            .filter(|m| m.node == head.node && m.skinning.as_ref().is_some_and(|s| s.skin == skin))
+            .collect();
+        let coloured = parts.iter().any(|m| m.colors.is_some());
+        let mut out = ModelMesh {
+            name: head
+                .name
+                .split(" #")
+                .next()
+                .unwrap_or(&head.name)
+                .to_owned(),
+            positions: Vec::new(),
+            normals: Vec::new(),
+            uvs: None,
+            colors: coloured.then(Vec::new),
+            indices: Vec::new(),
+            skinning: Some(Skinning {
+                skin,
+                joints: Vec::new(),
+                weights: Vec::new(),
+            }),
+            node: head.node,
+        };
+        for part in parts {
+            let base = out.positions.len() as u32;
+            out.positions.extend_from_slice(&part.positions);
+            out.normals.extend_from_slice(&part.normals);
+            if let Some(colors) = &mut out.colors {
+                match &part.colors {
+                    Some(c) => colors.extend_from_slice(c),
+                    None => colors.extend(std::iter::repeat_n(Vec4::ONE, part.positions.len())),
+                }
+            }
+            out.indices.extend(part.indices.iter().map(|i| i + base));
+            if let (Some(to), Some(from)) = (&mut out.skinning, &part.skinning) {
+                to.joints.extend_from_slice(&from.joints);
+                to.weights.extend_from_slice(&from.weights);
+            }
+        }
+        Some(out)
+    }
+
     /// The clip named `name`.
     pub fn clip(&self, name: &str) -> Option<usize> {
         self.clips.iter().position(|c| c.name == name)

@@ -138,7 +138,7 @@ impl SkinGpu {
             cap_indices: caps,
             closed,
             ..
-        } = skin_vertices_of(model.meshes.get(mesh)?);
+        } = skin_vertices_of(&model.joined_skinned(mesh)?);
         if vertices.is_empty() {
             return None;
         }
