@@ -12,5 +12,7 @@ fn main() {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("wobble=warn"))
+        .init();
     std::process::exit(wobble::platform::run_cli());
 }

@@ -279,3 +279,24 @@ fn the_blob_squashes_on_landing_and_springs_back() {
         "stayed flat: {settled:.3} of {rest:.3}"
     );
 }
+
+#[test]
+fn a_mirrored_node_keeps_its_faces_pointing_out() {
+    // glTF: a transform with a negative determinant reverses the winding. The outward-wound
+    // cube on a node scaled by -1 in x is a valid closed surface, not an inside-out one.
+    let dir = folder("jelly-mirrored");
+    let mut buf = BufferBuilder::default();
+    let flat: Vec<f32> = CUBE.iter().flatten().copied().collect();
+    let position = buf.floats(&flat, "VEC3", true, true);
+    let index = buf.indices(&CUBE_TRIS);
+    let file = buf.finish(json!({
+        "asset": { "version": "2.0" },
+        "scene": 0,
+        "scenes": [{ "nodes": [0] }],
+        "nodes": [{ "name": "mirror", "mesh": 0, "scale": [-1.0, 1.0, 1.0] }],
+        "meshes": [{ "name": "box", "primitives": [{ "attributes": { "POSITION": position }, "indices": index }] }],
+    }));
+    std::fs::write(dir.join("mirror.glb"), file).expect("write");
+    let g = build(&scene_file(&dir, r#""mesh": "mirror.glb""#, "")).expect("builds");
+    assert_eq!(surface_particles(&g), 8);
+}

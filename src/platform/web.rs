@@ -35,9 +35,35 @@ pub struct Wobble {
 const PANIC_PROPERTY: &str = "__wobblePanic";
 
 /// Logs panics to the console and leaves their message where the page finds it.
+/// Wobble's own warnings and errors to the browser console (wgpu's stay out: the page reports
+/// device errors itself).
+struct ConsoleLog;
+
+impl log::Log for ConsoleLog {
+    fn enabled(&self, metadata: &log::Metadata) -> bool {
+        metadata.level() <= log::Level::Warn && metadata.target().starts_with("wobble")
+    }
+
+    fn log(&self, record: &log::Record) {
+        if !self.enabled(record.metadata()) {
+            return;
+        }
+        let text = JsValue::from(format!("wobble: {}", record.args()));
+        match record.level() {
+            log::Level::Error => web_sys::console::error_1(&text),
+            _ => web_sys::console::warn_1(&text),
+        }
+    }
+
+    fn flush(&self) {}
+}
+
 pub(super) fn install_panic_hook() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
+        if log::set_logger(&ConsoleLog).is_ok() {
+            log::set_max_level(log::LevelFilter::Warn);
+        }
         std::panic::set_hook(Box::new(|info| {
             console_error_panic_hook::hook(info);
             let _ = js_sys::Reflect::set(

@@ -377,7 +377,7 @@ impl Validator<'_> {
             &field("mesh"),
             positions.len(),
             limits::MAX_JELLY_MESH_VERTICES,
-            "vertices",
+            "vertices (counted before the seams are welded)",
         )
     }
 }
@@ -465,7 +465,7 @@ impl Validator<'_> {
             true => Ok(()),
             false => Err(self.fail(
                 field.to_owned(),
-                &format!("has {len} {what}; a scene may have at most {max}"),
+                &format!("has {len} {what}; at most {max} are allowed"),
             )),
         }
     }

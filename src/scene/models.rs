@@ -104,8 +104,8 @@ pub(super) fn no_files(name: &str) -> Result<Model, ModelError> {
 }
 
 /// The triangles a jelly is built from: the model's meshes named `node` (a mesh's or a node's
-/// name; by default the first mesh), in the model's space (each placed by its node's rest
-/// transform). None when no mesh matches.
+/// name; by default the first mesh; a mesh name several nodes draw takes every copy), in the
+/// model's space (each placed by its node's rest transform). None when no mesh matches.
 pub fn jelly_mesh(model: &Model, node: Option<&str>) -> Option<(Vec<Vec3>, Vec<u32>)> {
     let first = model.meshes.first()?;
     let chosen = |m: &&crate::model::ModelMesh| match node {
@@ -123,7 +123,13 @@ pub fn jelly_mesh(model: &Model, node: Option<&str>) -> Option<(Vec<Vec3>, Vec<u
         };
         let base = positions.len() as u32;
         positions.extend(m.positions.iter().map(|&p| place.transform_point3(p)));
-        indices.extend(m.indices.iter().map(|&i| base + i));
+        // A mirroring transform (negative determinant) reverses the winding, as glTF says:
+        // flip each triangle back so the faces still point out.
+        let mirrored = place.determinant() < 0.0;
+        for t in m.indices.chunks_exact(3) {
+            let [a, b, c] = [t[0], t[1], t[2]].map(|i| base + i);
+            indices.extend(if mirrored { [a, c, b] } else { [a, b, c] });
+        }
     }
     (!indices.is_empty()).then_some((positions, indices))
 }
