@@ -140,7 +140,7 @@ fn deform_surface_vertex(v: DeformVertexIn, inst: InstanceIn) -> SurfaceOut {
 struct Skin {
     albedo: vec4<f32>,
     material: vec4<f32>,
-    joints: array<mat4x4<f32>, 32>,
+    joints: array<mat4x4<f32>, 128>,
 };
 
 @group(2) @binding(0) var<uniform> skin: Skin;

@@ -36,8 +36,10 @@ pub use skin::{skin_vertices, SkinScratch};
 
 use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
 
-/// The most joints one skin may have: the skinning shaders' uniform array holds this many.
-pub const MAX_JOINTS: usize = 32;
+/// The most joints one skin may have: the skinning shaders' uniform array holds this many
+/// (8 KiB of matrices, half of WebGL2's 16 KiB uniform binding; rigs from common tools have
+/// 20-100 deforming joints).
+pub const MAX_JOINTS: usize = 128;
 
 /// A loaded model.
 #[derive(Clone, Debug, PartialEq)]

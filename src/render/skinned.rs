@@ -195,7 +195,10 @@ impl SkinGpu {
         for (slot, m) in skin.joints.iter_mut().zip(joints) {
             *slot = m.to_cols_array();
         }
-        queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&skin));
+        // Only the slots the skin uses: the rest are never read.
+        let used = std::mem::offset_of!(GpuSkin, joints)
+            + joints.len().min(MAX_JOINTS) * std::mem::size_of::<[f32; 16]>();
+        queue.write_buffer(&self.uniform, 0, &bytemuck::bytes_of(&skin)[..used]);
         self.bounds = bounds;
     }
 
@@ -230,6 +233,13 @@ mod tests {
 
     /// Two boxes, one standing on the other: their shared face is in both, so its rim edges
     /// have four triangles and no volume builds, closed or two-sided.
+    #[test]
+    fn the_shaders_joint_array_holds_max_joints() {
+        let source = include_str!("../../shaders/common.wgsl");
+        let declared = format!("joints: array<mat4x4<f32>, {MAX_JOINTS}>");
+        assert!(source.contains(&declared), "common.wgsl lacks `{declared}`");
+    }
+
     #[test]
     fn touching_parts_are_drawn_without_a_volume() {
         const BOX: [u32; 36] = [
