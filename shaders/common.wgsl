@@ -162,10 +162,13 @@ struct SkinVertexIn {
 };
 
 // Linear blend skinning, as the CPU reference `model::skin_vertices` does it.
-fn skin_point(p: vec3<f32>, j: vec4<u32>, w: vec4<f32>) -> vec3<f32> {
-    let m = skin.joints[j.x] * w.x + skin.joints[j.y] * w.y + skin.joints[j.z] * w.z +
+fn skin_matrix(j: vec4<u32>, w: vec4<f32>) -> mat4x4<f32> {
+    return skin.joints[j.x] * w.x + skin.joints[j.y] * w.y + skin.joints[j.z] * w.z +
         skin.joints[j.w] * w.w;
-    return (m * vec4<f32>(p, 1.0)).xyz;
+}
+
+fn skin_point(p: vec3<f32>, j: vec4<u32>, w: vec4<f32>) -> vec3<f32> {
+    return (skin_matrix(j, w) * vec4<f32>(p, 1.0)).xyz;
 }
 
 struct SkinnedCorner {
@@ -184,8 +187,26 @@ fn skinned_corner(v: SkinVertexIn) -> SkinnedCorner {
     return out;
 }
 
+// The surface passes cull back faces: a triangle its skinning mirrors (a joint scaled by -1,
+// so a negative determinant) would show its inside. Its corners 1 and 2 swap places, which
+// restores the winding and the outward normal; all three corners decide alike (corner a's
+// blend). The volume and map passes keep `skinned_corner`: they do not cull.
+fn skinned_surface_corner(v: SkinVertexIn) -> SkinnedCorner {
+    let m = skin_matrix(v.joints_a, v.weights_a);
+    let mirrored = determinant(mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz)) < 0.0;
+    var s = skinned_corner(v);
+    if (mirrored) {
+        let b = skin_point(v.b, v.joints_b, v.weights_b);
+        let c = skin_point(v.c, v.joints_c, v.weights_c);
+        let a = skin_point(v.a, v.joints_a, v.weights_a);
+        s.face_normal = cross(c - a, b - a);
+        s.world = select(select(b, c, v.corner == 1u), a, v.corner == 0u);
+    }
+    return s;
+}
+
 fn skinned_surface_vertex(v: SkinVertexIn) -> SurfaceOut {
-    let s = skinned_corner(v);
+    let s = skinned_surface_corner(v);
     var out: SurfaceOut;
     out.clip = globals.clip_from_world * vec4<f32>(s.world, 1.0);
     out.world_pos = s.world;

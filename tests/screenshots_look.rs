@@ -479,3 +479,85 @@ fn a_character_out_of_view_and_casting_nothing_into_it_is_not_skinned() {
     assert_eq!(surface, 3 * 216);
     assert_eq!(stats.skinned_corners, 2 * surface + 2 * volume);
 }
+
+#[test]
+fn a_mirrored_skeleton_draws_as_the_mirror_image() {
+    // The character under a new root node scaled by -1 in x: every skin matrix mirrors, which
+    // reverses its triangles' winding. It must look like the plain capture flipped left to
+    // right (the surfaces cull back faces: without the shader's swap it shows its inside).
+    // The ground is one tile, so the checker does not break the symmetry.
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("mirrored-skeleton");
+    std::fs::create_dir_all(&dir).expect("folder");
+    let glb = wobble::model::character::character_glb();
+    let len = u32::from_le_bytes([glb[12], glb[13], glb[14], glb[15]]) as usize;
+    let mut doc: serde_json::Value = serde_json::from_slice(&glb[20..20 + len]).expect("json");
+    let bin_len = u32::from_le_bytes([glb[20 + len], glb[21 + len], glb[22 + len], glb[23 + len]]);
+    let bin = &glb[28 + len..28 + len + bin_len as usize];
+    let roots = doc["scenes"][0]["nodes"].clone();
+    let nodes = doc["nodes"].as_array_mut().expect("nodes");
+    nodes.push(
+        serde_json::json!({ "name": "mirror", "scale": [-1.0, 1.0, 1.0], "children": roots }),
+    );
+    let mirror = nodes.len() - 1;
+    doc["scenes"][0]["nodes"] = serde_json::json!([mirror]);
+    std::fs::write(
+        dir.join("mirror.glb"),
+        wobble::model::glb::write_glb(&doc, bin),
+    )
+    .expect("write");
+    let capture_of = |model: Option<&str>| {
+        let characters = model.map_or(String::new(), |m| {
+            format!(r#"{{ "model": "{m}", "position": [0, 0, 0], "clip": "walk", "time": 0.3, "speed": 0 }}"#)
+        });
+        let json = format!(
+            r#"{{ "name": "mirror-test",
+            "camera": {{ "eye": [0.0, 1.0, 3.4], "target": [0.0, 0.9, 0.0], "fov_y_degrees": 40.0 }},
+            "sun": {{ "direction": [0.0, -1.0, -0.6], "color": [1, 1, 1], "intensity": 2.0 }},
+            "ambient": {{ "sky": [0.6, 0.7, 0.9], "ground": [0.3, 0.3, 0.3], "intensity": 0.4 }},
+            "ground": {{ "half_size": 6.0, "color": [0.5, 0.5, 0.5], "tile": 1.0 }},
+            "characters": [ {characters} ] }}"#
+        );
+        let path = dir.join(format!(
+            "{}.json",
+            model.unwrap_or("none").replace('.', "-")
+        ));
+        std::fs::write(&path, json).expect("scene");
+        let scene = load_scene(&path.display().to_string()).unwrap_or_else(|e| panic!("{e}"));
+        let mut headless = headless(1);
+        headless
+            .renderer_mut()
+            .set_shadow_mode(wobble::render::ShadowMode::Maps);
+        render(&mut headless, scene, 0, (160, 160))
+    };
+    let (empty, plain, mirrored) = (
+        capture_of(None),
+        capture_of(Some("character")),
+        capture_of(Some("mirror.glb")),
+    );
+    // Only where the character (or its shadow) is: the ground's own pattern is not symmetric.
+    let (w, h) = plain.dimensions();
+    let covered = |x: u32, y: u32| distance(rgb(&plain, x, y), rgb(&empty, x, y)) > 12.0;
+    let (mut as_mirror, mut as_is, mut pixels) = (0.0f32, 0.0f32, 0u32);
+    for y in 0..h {
+        for x in 0..w {
+            if covered(x, y) {
+                as_mirror += distance(rgb(&plain, x, y), rgb(&mirrored, w - 1 - x, y));
+                as_is += distance(rgb(&plain, x, y), rgb(&mirrored, x, y));
+                pixels += 1;
+            }
+        }
+    }
+    let (as_mirror, as_is) = (as_mirror / pixels as f32, as_is / pixels as f32);
+    println!(
+        "mirrored skeleton, over the character's {pixels} pixels: mean RGB difference {as_mirror:.2} from the plain capture flipped, {as_is:.2} from it unflipped"
+    );
+    assert!(pixels > 1000, "the character covers {pixels} pixels");
+    assert!(
+        as_mirror < 6.0,
+        "the mirrored character is not the mirror image: {as_mirror}"
+    );
+    assert!(
+        as_is > 2.0 * as_mirror,
+        "the walk pose is not symmetric enough to tell"
+    );
+}
