@@ -177,32 +177,34 @@ struct SkinnedCorner {
     face_normal: vec3<f32>,
 };
 
-fn skinned_corner(v: SkinVertexIn) -> SkinnedCorner {
-    let a = skin_point(v.a, v.joints_a, v.weights_a);
-    let b = skin_point(v.b, v.joints_b, v.weights_b);
-    let c = skin_point(v.c, v.joints_c, v.weights_c);
+// This vertex's corner of the skinned triangle a, b, c, with its face normal.
+fn corner_of(v: SkinVertexIn, a: vec3<f32>, b: vec3<f32>, c: vec3<f32>) -> SkinnedCorner {
     var out: SkinnedCorner;
     out.face_normal = cross(b - a, c - a);
     out.world = select(select(c, b, v.corner == 1u), a, v.corner == 0u);
     return out;
 }
 
+fn skinned_corner(v: SkinVertexIn) -> SkinnedCorner {
+    let a = skin_point(v.a, v.joints_a, v.weights_a);
+    let b = skin_point(v.b, v.joints_b, v.weights_b);
+    let c = skin_point(v.c, v.joints_c, v.weights_c);
+    return corner_of(v, a, b, c);
+}
+
 // The surface passes cull back faces: a triangle its skinning mirrors (a joint scaled by -1,
-// so a negative determinant) would show its inside. Its corners 1 and 2 swap places, which
+// so a negative determinant) would show its inside. Its corners b and c trade places, which
 // restores the winding and the outward normal; all three corners decide alike (corner a's
 // blend). The volume and map passes keep `skinned_corner`: they do not cull.
 fn skinned_surface_corner(v: SkinVertexIn) -> SkinnedCorner {
     let m = skin_matrix(v.joints_a, v.weights_a);
-    let mirrored = determinant(mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz)) < 0.0;
-    var s = skinned_corner(v);
-    if (mirrored) {
-        let b = skin_point(v.b, v.joints_b, v.weights_b);
-        let c = skin_point(v.c, v.joints_c, v.weights_c);
-        let a = skin_point(v.a, v.joints_a, v.weights_a);
-        s.face_normal = cross(c - a, b - a);
-        s.world = select(select(b, c, v.corner == 1u), a, v.corner == 0u);
+    let a = (m * vec4<f32>(v.a, 1.0)).xyz;
+    let b = skin_point(v.b, v.joints_b, v.weights_b);
+    let c = skin_point(v.c, v.joints_c, v.weights_c);
+    if (determinant(mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz)) < 0.0) {
+        return corner_of(v, a, c, b);
     }
-    return s;
+    return corner_of(v, a, b, c);
 }
 
 fn skinned_surface_vertex(v: SkinVertexIn) -> SurfaceOut {

@@ -10,6 +10,15 @@ import { BASE_URL, BIN, FLAGS, NO_WEBGPU_FLAGS, compareImages, openBrowser, wait
 
 const REFERENCE = process.env.WOBBLE_REFERENCE_DIR ?? 'tests/reference';
 
+/** Serves `dir` at `/files/` on `page`, each path (decoded) noted in `served`. */
+function serveFolder(page, dir, served = []) {
+  return page.route('**/files/**', (route) => {
+    const path = decodeURIComponent(new URL(route.request().url()).pathname.slice('/files/'.length));
+    served.push(path);
+    route.fulfill({ body: readFileSync(join(dir, path)) });
+  });
+}
+
 /** Writes a .glb's content as `name` (a .gltf) in `dir` with its binary chunk in the
  *  neighbouring file `bin`, named by a percent-encoded URI. */
 function writeGltfWithBuffer(glb, dir, name, bin) {
@@ -133,11 +142,7 @@ test('a scene URL\'s model files are fetched next to it and give the native stat
   const browser = await openBrowser({ width: 320, height: 200 });
   const served = [];
   try {
-    await browser.page.route('**/files/**', (route) => {
-      const path = decodeURIComponent(new URL(route.request().url()).pathname.slice('/files/'.length));
-      served.push(path);
-      route.fulfill({ body: readFileSync(join(dir, path)) });
-    });
+    await serveFolder(browser.page, dir, served);
     await browser.page.goto(`${BASE_URL}?scene=${encodeURIComponent('/files/scene.json')}&steps=120&hud=0`);
     const stats = await waitForStats(browser.page, (s) => s.steps === 120 || s.error !== undefined);
     assert.equal(stats.error, undefined, stats.error);
@@ -162,10 +167,7 @@ test('the page parses every model as natively, and says how long fetching and pa
     ['/files/split.gltf', join(dir, 'split.gltf')]];
   const browser = await openBrowser({ width: 320, height: 200 });
   try {
-    await browser.page.route('**/files/**', (route) => {
-      const path = decodeURIComponent(new URL(route.request().url()).pathname.slice('/files/'.length));
-      route.fulfill({ body: readFileSync(join(dir, path)) });
-    });
+    await serveFolder(browser.page, dir);
     await browser.page.goto(`${BASE_URL}?scene=basic&hud=0`);
     await waitForStats(browser.page, (s) => s.frame >= 1);
     for (const [url, path] of files) {
