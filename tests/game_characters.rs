@@ -246,3 +246,48 @@ fn a_walker_walking_into_a_soft_blob_neither_crushes_it_nor_drives_it_into_the_g
         "energy rose to {most:.1} J"
     );
 }
+
+#[test]
+fn the_avatar_is_scaled_by_its_height_as_drawn_not_by_its_raw_vertices() {
+    // The character under a new root node scaled 2: it is drawn twice as tall from the same
+    // vertices (a centimetre model under a 0.01 root is the same case), so the avatar must
+    // scale it by half as much to stand at the player's height.
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("avatar-scaled-root");
+    std::fs::create_dir_all(&dir).expect("folder");
+    let glb = wobble::model::character::character_glb();
+    let len = u32::from_le_bytes([glb[12], glb[13], glb[14], glb[15]]) as usize;
+    let mut doc: serde_json::Value = serde_json::from_slice(&glb[20..20 + len]).expect("json");
+    let bin_len = u32::from_le_bytes([glb[20 + len], glb[21 + len], glb[22 + len], glb[23 + len]]);
+    let bin = &glb[28 + len..28 + len + bin_len as usize];
+    let roots = doc["scenes"][0]["nodes"].clone();
+    let nodes = doc["nodes"].as_array_mut().expect("nodes");
+    nodes.push(serde_json::json!({ "name": "grow", "scale": [2.0, 2.0, 2.0], "children": roots }));
+    let grow = nodes.len() - 1;
+    doc["scenes"][0]["nodes"] = serde_json::json!([grow]);
+    std::fs::write(
+        dir.join("big.glb"),
+        wobble::model::glb::write_glb(&doc, bin),
+    )
+    .expect("write");
+    let scale_of = |model: &str| {
+        let text = format!(
+            r#"{{ "name": "avatar-scale",
+  "camera": {{ "eye": [0, 3, 6], "target": [0, 1, 0], "fov_y_degrees": 50 }},
+  "sun": {{ "direction": [-0.4, -1, -0.3], "color": [1, 1, 1], "intensity": 2 }},
+  "ambient": {{ "sky": [0.5, 0.6, 0.8], "ground": [0.3, 0.3, 0.3], "intensity": 0.5 }},
+  "ground": {{ "half_size": 12, "color": [0.5, 0.6, 0.4], "tile": 1 }},
+  "player": {{ "spawn": [0, 0, 0], "model": "{model}" }} }}"#
+        );
+        let path = dir.join(format!("{}.json", model.replace('.', "-")));
+        std::fs::write(&path, text).expect("scene");
+        let g = Game::new(load_scene(&path.display().to_string()).expect("loads")).expect("builds");
+        let avatar = g.avatar.as_ref().expect("avatar");
+        avatar.world_from_model.x_axis.truncate().length()
+    };
+    let (plain, big) = (scale_of("character"), scale_of("big.glb"));
+    println!("avatar scale: plain {plain:.4}, under a root scaled 2: {big:.4}");
+    assert!(
+        (big * 2.0 - plain).abs() < 1e-3 * plain,
+        "{big} is not half of {plain}"
+    );
+}

@@ -55,16 +55,19 @@ pub struct Walker {
 }
 
 /// The model's first skinned mesh (drawn with the primitives that share its node and skin:
-/// [`Model::joined_skinned`]) and their height in the bind pose.
+/// [`Model::joined_skinned`]) and their height as drawn in the rest pose (skinned, so a
+/// skeleton under a scaling node, like centimetres under a 0.01 root, counts its scale).
 fn skinned_mesh(model: &Model) -> Option<(usize, f32)> {
     let mesh = model.meshes.iter().position(|m| m.skinning.is_some())?;
-    let (lo, hi) = model
-        .joined_skinned(mesh)?
-        .positions
-        .iter()
-        .fold((f32::MAX, f32::MIN), |(lo, hi), p| {
-            (lo.min(p.y), hi.max(p.y))
-        });
+    let joined = model.joined_skinned(mesh)?;
+    let skin = joined.skinning.as_ref()?.skin;
+    let mut scratch = crate::model::SkinScratch::default();
+    scratch.pose(model, skin, &model.rest_pose());
+    let (mut drawn, mut normals) = (Vec::new(), Vec::new());
+    scratch.skin(&joined, &mut drawn, &mut normals);
+    let (lo, hi) = drawn.iter().fold((f32::MAX, f32::MIN), |(lo, hi), p| {
+        (lo.min(p.y), hi.max(p.y))
+    });
     Some((mesh, (hi - lo).max(1e-3)))
 }
 
