@@ -70,16 +70,17 @@ fn world_step_does_not_allocate_once_running() {
             material: Material::DEFAULT,
         })
         .expect("ball");
-    // Let the scratch buffers grow to this scene's needs.
-    for _ in 0..120 {
+    // Let the scratch buffers grow to this scene's needs: the cubes land and settle (the last
+    // growth measured was at step 128, as the top cube's contacts peaked).
+    for _ in 0..240 {
         world.step(1.0 / 60.0).expect("step");
     }
     let before = allocations();
-    for _ in 0..60 {
+    for _ in 0..120 {
         world.step(1.0 / 60.0).expect("step");
     }
     let during = allocations() - before;
-    assert_eq!(during, 0, "{during} allocations in 60 steps");
+    assert_eq!(during, 0, "{during} allocations in 120 steps");
 }
 
 #[test]

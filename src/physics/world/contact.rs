@@ -330,7 +330,8 @@ pub(crate) fn solve_colliding(
 
 /// Stage 6: every contact still overlapping after integration is pushed apart (positional
 /// correction split by inverse mass) and loses its approaching normal velocity (fully inelastic),
-/// then Coulomb friction acts with the normal impulse that took. Returns the corrections made.
+/// then Coulomb friction acts with the normal impulse that took; a last pass puts back what is
+/// still inside a static collider. Returns the corrections made.
 pub(crate) fn solve_resting(
     contacts: &mut [Contact],
     bodies: &mut [Body],
@@ -362,6 +363,28 @@ pub(crate) fn solve_resting(
             }
             count += 1;
         }
+    }
+    // Static surfaces have the last word: a particle squeezed between one and something that
+    // cannot yield (the kinematic capsule, a heap above it) ends on the static's side, and the
+    // other contact stays open for the next substep. Solved in order, the capsule's push came
+    // after the ground's and drove the particles under a walker into the ground.
+    for c in contacts
+        .iter_mut()
+        .filter(|c| matches!(c.b, Side::Static(_)))
+    {
+        if !evaluate(c, bodies, statics, false, 0.0) || c.depth <= 0.0 {
+            continue;
+        }
+        let (v, w) = relative(bodies, c);
+        if w <= 0.0 {
+            continue;
+        }
+        apply(bodies, c.a, c.normal * (c.depth / w), true);
+        let vn = v.dot(c.normal);
+        if vn < 0.0 {
+            apply(bodies, c.a, c.normal * (-vn / w), false);
+        }
+        count += 1;
     }
     count
 }

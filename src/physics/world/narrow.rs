@@ -59,7 +59,13 @@ pub(crate) fn body_vs_statics(
         let k = k as u32;
         match &body.shape {
             Shape::Deformable(d) => {
-                for p in 0..d.mesh.particles.len() as u32 {
+                for (p, &x) in d.pred.iter().enumerate() {
+                    // Most particles of a body near a collider are clear of it: one distance
+                    // query rejects them before a contact is built.
+                    if s.nearest(x, d.thickness + reach).is_none() {
+                        continue;
+                    }
+                    let p = p as u32;
                     push(
                         out,
                         bodies,
@@ -136,7 +142,7 @@ pub(crate) fn pair(
             if let (Side::Capsule(_), Some((feet, r)), true) =
                 (other, point_of(bodies, other, true), soft)
             {
-                if let Some((_, tri)) = d.tree.nearest(&d.pred, feet, r + d.thickness + reach) {
+                if let Some((_, tri)) = d.tree.nearest(feet, r + d.thickness + reach) {
                     push(
                         out,
                         bodies,
@@ -194,7 +200,7 @@ pub(crate) fn candidates(
         if x.cmplt(plo).any() || x.cmpgt(phi).any() {
             continue;
         }
-        if dj.tree.nearest(&dj.pred, x, gap).is_some() || inside_soft(dj, x) {
+        if dj.tree.any_within(x, gap) || inside_soft(dj, x) {
             out.push(Candidate {
                 particle: p as u32,
                 triangle: NO_TRIANGLE,
@@ -285,7 +291,7 @@ fn touch(d: &Deformable, x: Vec3, gap: f32, slack: f32) -> Touch {
     if x.cmplt(lo - pad).any() || x.cmpgt(hi + pad).any() {
         return Touch::Clear(slack);
     }
-    let found = d.tree.nearest(&d.pred, x, gap + slack);
+    let found = d.tree.nearest(x, gap + slack);
     if let Some((d2, tri)) = found {
         if d2 <= gap * gap {
             return Touch::Contact(tri);
@@ -296,7 +302,7 @@ fn touch(d: &Deformable, x: Vec3, gap: f32, slack: f32) -> Touch {
             Some((_, tri)) => Touch::Contact(tri),
             None => d
                 .tree
-                .nearest(&d.pred, x, f32::INFINITY)
+                .nearest(x, f32::INFINITY)
                 .map_or(Touch::Clear(0.0), |(_, tri)| Touch::Contact(tri)),
         };
     }

@@ -83,7 +83,8 @@ impl StaticCollider {
                 centre: c,
                 radius: r,
             } => (*c - centre).length_squared() <= (r + radius) * (r + radius),
-            _ => true,
+            Static::Plane { normal, offset } => normal.dot(centre) - offset <= radius,
+            Static::Heightfield(_) => true,
         }
     }
 }

@@ -26,11 +26,12 @@ impl World {
     /// 5. **Integrate**: soft bodies and cloth with the configured integrator (one substep), balls
     ///    ballistically in sub-moves against the static colliders, the capsule along its velocity.
     /// 6. **Resting contacts**: whatever still overlaps is pushed apart (positional correction)
-    ///    with a fully inelastic impulse and Coulomb friction.
+    ///    with a fully inelastic impulse and Coulomb friction; static contacts get a last pass,
+    ///    so a particle squeezed against one by the capsule or a heap stays outside it.
     /// 7. **Sweep** (also between 5 and 6): each particle's motion over the substep, start to
-    ///    end, is swept against the static colliders; one that entered a surface goes back to the
-    ///    entry point on the side it came from and loses its speed into the surface, so no
-    ///    particle crosses a wall, however fast and however thin. Likewise a static mesh's edge
+    ///    end, is swept against the static colliders (planes included); one that entered a
+    ///    surface goes back to the entry point on the side it came from and loses its speed into
+    ///    the surface, so no particle crosses a wall, however fast and however thin. Likewise a static mesh's edge
     ///    or corner that passed through a soft body's face pushes that face back.
     ///
     /// After the substeps, every awake soft body or cloth is checked: a non-finite state or a

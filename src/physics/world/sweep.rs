@@ -27,16 +27,30 @@ const START_SLACK: f32 = 1e-3;
 const FEATURE_PASSES: u32 = 4;
 
 impl StaticCollider {
-    /// First entry of the segment `from..to` into this collider, if any. Planes are half-spaces:
-    /// the nearest-surface push already resolves them to the right side at any depth.
+    /// First entry of the segment `from..to` into this collider, if any. A plane is crossed
+    /// only by short moves (a fast particle's predicted position is pushed out on the right side
+    /// at any depth), but the sweep after the resting contacts catches a particle that another
+    /// contact pushed under it.
     pub fn entry(&self, from: Vec3, to: Vec3) -> Option<Entry> {
         match &self.shape {
-            Static::Plane { .. } => None,
+            Static::Plane { normal, offset } => plane_entry(*normal, *offset, from, to),
             Static::Sphere { centre, radius } => sphere_entry(*centre, *radius, from, to),
             Static::Heightfield(h) => terrain_entry(h, from, to),
             Static::Mesh(m) => m.entry(from, to),
         }
     }
+}
+
+fn plane_entry(normal: Vec3, offset: f32, from: Vec3, to: Vec3) -> Option<Entry> {
+    let (s0, s1) = (normal.dot(from) - offset, normal.dot(to) - offset);
+    if s0 < -START_SLACK || s1 >= 0.0 || s0 <= s1 {
+        return None;
+    }
+    Some(Entry {
+        t: (s0.max(0.0) / (s0.max(0.0) - s1)).clamp(0.0, 1.0),
+        normal,
+        start: s0,
+    })
 }
 
 fn sphere_entry(centre: Vec3, radius: f32, from: Vec3, to: Vec3) -> Option<Entry> {
@@ -161,7 +175,7 @@ pub(crate) fn sweep_particles(
             continue;
         };
         for s in statics {
-            if matches!(s.shape, Static::Plane { .. }) || !s.may_touch(centre, radius) {
+            if !s.may_touch(centre, radius) {
                 continue;
             }
             // Under terrain is always pushed up, the way it came from; only a move longer than

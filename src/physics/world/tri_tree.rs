@@ -29,6 +29,9 @@ pub(crate) struct TriTree {
     nodes: Vec<Node>,
     /// Triangles in leaf order.
     tris: Vec<[u32; 3]>,
+    /// Their corners at the last refit, in the same order: a query reads one leaf's triangles
+    /// from consecutive memory instead of gathering particles by index.
+    corners: Vec<[Vec3; 3]>,
 }
 
 impl TriTree {
@@ -39,6 +42,7 @@ impl TriTree {
         let mut tree = Self {
             nodes: Vec::with_capacity(2 * triangles.len() / LEAF + 1),
             tris: Vec::new(),
+            corners: vec![[Vec3::ZERO; 3]; triangles.len()],
         };
         if !tris.is_empty() {
             tree.nodes.push(Node {
@@ -85,16 +89,19 @@ impl TriTree {
         tree
     }
 
-    /// Fits every box to `pos` (leaves from their triangles, inner nodes from their children).
+    /// Fits every box to `pos` (leaves from their triangles, inner nodes from their children);
+    /// queries answer at these positions until the next refit.
     pub fn refit(&mut self, pos: &[Vec3]) {
         for k in (0..self.nodes.len()).rev() {
             let n = self.nodes[k];
             let (mut lo, mut hi) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
             if n.count > 0 {
-                for t in &self.tris[n.first as usize..(n.first + n.count) as usize] {
-                    for &i in t {
-                        lo = lo.min(pos[i as usize]);
-                        hi = hi.max(pos[i as usize]);
+                let leaf = n.first as usize..(n.first + n.count) as usize;
+                for (t, corners) in self.tris[leaf.clone()].iter().zip(&mut self.corners[leaf]) {
+                    *corners = t.map(|i| pos[i as usize]);
+                    for &x in corners.iter() {
+                        lo = lo.min(x);
+                        hi = hi.max(x);
                     }
                 }
             } else {
@@ -137,33 +144,63 @@ impl TriTree {
         }
     }
 
-    /// The triangle nearest `x` (faces, edges and vertices) within `within`, and the squared
-    /// distance to it; ties (a point nearest a shared edge or vertex) go to the triangle that faces
-    /// the point most directly, so a corner resting on a corner pushes along the top face's normal.
-    pub fn nearest(&self, pos: &[Vec3], x: Vec3, within: f32) -> Option<(f32, [u32; 3])> {
-        // (squared distance, facing, triangle)
-        let mut best: Option<(f32, f32, [u32; 3])> = None;
-        let mut bound = within * within;
-        let mut stack = [0u32; STACK];
+    /// Whether any triangle comes within `within` of `x`: stops at the first one found.
+    pub fn any_within(&self, x: Vec3, within: f32) -> bool {
+        let bound = within * within;
+        let mut stack = [(0u32, 0.0f32); STACK];
         let mut top = usize::from(!self.nodes.is_empty());
         while top > 0 {
             top -= 1;
-            let n = self.nodes[stack[top] as usize];
-            let gap = (n.lo - x).max(x - n.hi).max(Vec3::ZERO);
-            // A little slack keeps near-ties reachable for the facing rule.
-            if gap.length_squared() > bound * (1.0 + 1e-4) {
-                continue;
-            }
+            let n = self.nodes[stack[top].0 as usize];
             if n.count == 0 {
-                push_children(&mut stack, &mut top, n.first);
+                self.push_nearer_last(&mut stack, &mut top, n.first, x, bound);
                 continue;
             }
-            for &tri in &self.tris[n.first as usize..(n.first + n.count) as usize] {
-                let [a, b, c] = tri.map(|k| pos[k as usize]);
+            let leaf = n.first as usize..(n.first + n.count) as usize;
+            for &[a, b, c] in &self.corners[leaf] {
+                let normal = (b - a).cross(c - a);
+                let s = normal.dot(x - a);
+                if s * s > bound * normal.length_squared() {
+                    continue;
+                }
+                let (q, _) = closest_on_triangle(x, a, b, c);
+                if (x - q).length_squared() <= bound {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    /// The triangle nearest `x` (faces, edges and vertices) within `within`, and the squared
+    /// distance to it; ties (a point nearest a shared edge or vertex) go to the triangle that faces
+    /// the point most directly, so a corner resting on a corner pushes along the top face's normal.
+    /// Nearer boxes are searched first, so the bound shrinks early and prunes the rest.
+    pub fn nearest(&self, x: Vec3, within: f32) -> Option<(f32, [u32; 3])> {
+        // (squared distance, facing, triangle)
+        let mut best: Option<(f32, f32, [u32; 3])> = None;
+        let mut bound = within * within;
+        // A little slack keeps near-ties reachable for the facing rule.
+        let slack = 1.0 + 1e-4;
+        let mut stack = [(0u32, 0.0f32); STACK];
+        let mut top = usize::from(!self.nodes.is_empty());
+        while top > 0 {
+            top -= 1;
+            let (k, gap2) = stack[top];
+            if gap2 > bound * slack {
+                continue;
+            }
+            let n = self.nodes[k as usize];
+            if n.count == 0 {
+                self.push_nearer_last(&mut stack, &mut top, n.first, x, bound * slack);
+                continue;
+            }
+            let leaf = n.first as usize..(n.first + n.count) as usize;
+            for (&[a, b, c], &tri) in self.corners[leaf.clone()].iter().zip(&self.tris[leaf]) {
                 let normal = (b - a).cross(c - a);
                 let s = normal.dot(x - a);
                 // The plane test is a cheap filter: a far point needs no closest-point search.
-                if s * s > bound * (1.0 + 1e-4) * normal.length_squared() {
+                if s * s > bound * slack * normal.length_squared() {
                     continue;
                 }
                 let (q, _) = closest_on_triangle(x, a, b, c);
@@ -186,6 +223,34 @@ impl TriTree {
         }
         best.map(|(d2, _, tri)| (d2, tri))
     }
+
+    /// Pushes the children of an inner node (side by side from `first`) that lie within
+    /// `bound` (squared) of `x`, the nearer one last so that it is searched first.
+    fn push_nearer_last(
+        &self,
+        stack: &mut [(u32, f32); STACK],
+        top: &mut usize,
+        first: u32,
+        x: Vec3,
+        bound: f32,
+    ) {
+        let gap2 = |k: u32| {
+            let n = &self.nodes[k as usize];
+            (n.lo - x).max(x - n.hi).max(Vec3::ZERO).length_squared()
+        };
+        let (g0, g1) = (gap2(first), gap2(first + 1));
+        let (near, far) = if g1 < g0 {
+            ((first + 1, g1), (first, g0))
+        } else {
+            ((first, g0), (first + 1, g1))
+        };
+        for entry in [far, near] {
+            if entry.1 <= bound && *top < STACK {
+                stack[*top] = entry;
+                *top += 1;
+            }
+        }
+    }
 }
 
 /// Pushes an inner node's two children (side by side from `first`) onto a query's stack.
@@ -202,8 +267,8 @@ mod tests {
     use super::*;
     use crate::scene::shapes::icosphere;
 
-    /// The tree finds the same nearest distance as testing every triangle, for points inside,
-    /// on and around a sphere.
+    /// The tree finds the same nearest distance (and the same answer to "any within") as testing
+    /// every triangle, for points inside, on and around a sphere.
     #[test]
     fn nearest_matches_brute_force() {
         let s = icosphere(3);
@@ -229,7 +294,11 @@ mod tests {
                     (x - closest_on_triangle(x, a, b, c).0).length_squared()
                 })
                 .fold(f32::MAX, f32::min);
-            let found = tree.nearest(&pos, x, within).map(|(d2, _)| d2);
+            let found = tree.nearest(x, within).map(|(d2, _)| d2);
+            if within.is_finite() && (brute - within * within).abs() > 1e-6 {
+                let any = tree.any_within(x, within);
+                assert_eq!(any, brute <= within * within, "{x}: any within {within}");
+            }
             if brute <= within * within {
                 let d2 = found.expect("a triangle within reach");
                 assert!(
@@ -274,7 +343,7 @@ mod speed {
         let mut found = 0;
         for _ in 0..20 {
             for &x in &pts {
-                found += tree.nearest(&pos, x, 0.05).is_some() as u32;
+                found += tree.nearest(x, 0.05).is_some() as u32;
             }
         }
         println!(
