@@ -51,6 +51,19 @@ fn depth_texture(device: &wgpu::Device, label: &str, size: u32, layers: u32) -> 
     })
 }
 
+/// Layers to allocate for `faces` face maps. wgpu's GL backend guesses a texture's kind from its
+/// shape: one layer is a plain 2D texture and a square one with a multiple of six layers a cube
+/// map, and neither can then be viewed as the 2D array the lookup binds (two point lights, 12
+/// faces, drew every light as shadowed on native GL; WebGL2 is the same backend). A spare layer
+/// avoids both.
+fn array_layers(faces: u32) -> u32 {
+    if faces <= 1 || faces % 6 == 0 {
+        faces.max(1) + 1
+    } else {
+        faces
+    }
+}
+
 fn layer_view(texture: &wgpu::Texture, layer: u32) -> wgpu::TextureView {
     texture.create_view(&wgpu::TextureViewDescriptor {
         dimension: Some(wgpu::TextureViewDimension::D2),
@@ -151,7 +164,8 @@ impl ShadowMapGpu {
         let [static_pipeline, deform_pipeline, skinned_pipeline] =
             caster_pipelines(device, scene_layout, &caster_layout, skin_layout);
         let sun = layer_view(&depth_texture(device, "sun map", 1, 1), 0);
-        let faces = depth_texture(device, "face maps", 1, 1).create_view(&array_view());
+        let faces =
+            depth_texture(device, "face maps", 1, array_layers(1)).create_view(&array_view());
         let lookup = lookup_group(
             device,
             &lookup_layout,
@@ -185,7 +199,12 @@ impl ShadowMapGpu {
             return;
         }
         self.sun = layer_view(&depth_texture(device, "sun map", SUN_MAP_SIZE, 1), 0);
-        let faces = depth_texture(device, "face maps", FACE_MAP_SIZE, layers as u32);
+        let faces = depth_texture(
+            device,
+            "face maps",
+            FACE_MAP_SIZE,
+            array_layers(layers as u32),
+        );
         self.faces = faces.create_view(&array_view());
         self.face_layers = (0..layers as u32).map(|l| layer_view(&faces, l)).collect();
         self.lookup = lookup_group(
