@@ -57,7 +57,7 @@ fn depth_texture(device: &wgpu::Device, label: &str, size: u32, layers: u32) -> 
 /// faces, drew every light as shadowed on native GL; WebGL2 is the same backend). A spare layer
 /// avoids both.
 fn array_layers(faces: u32) -> u32 {
-    if faces <= 1 || faces % 6 == 0 {
+    if faces <= 1 || faces.is_multiple_of(6) {
         faces.max(1) + 1
     } else {
         faces
