@@ -1,6 +1,6 @@
 //! Once a scene runs, a world step allocates nothing (scratch buffers are owned by the world),
-//! and neither does posing a character (sampling and blending clips, joint matrices, the CPU
-//! skinning).
+//! neither does posing a character (sampling and blending clips, joint matrices, the CPU
+//! skinning), and neither does the level's game loop.
 
 mod common;
 
@@ -111,4 +111,26 @@ fn posing_a_character_does_not_allocate_once_running() {
     let during = allocations() - before;
     assert_eq!(during, 0, "{during} allocations in 120 posed frames");
     assert_eq!(positions.len(), model.meshes[0].positions.len());
+}
+
+#[test]
+fn the_level_plays_without_allocating_once_running() {
+    // The page's soak test in miniature: the game's own loop (walkers pushing jellies, bodies
+    // meeting for the first time seconds in). The world's pair and candidate buffers used to
+    // grow as bodies first met (at steps 538 to 2169), and the page's wasm memory with them.
+    let scene = wobble::scene::load_scene("level").expect("level");
+    let mut game = wobble::game::Game::new(scene).expect("builds");
+    let input = wobble::game::InputState::default();
+    let dt = 1.0 / 120.0;
+    for _ in 0..300 {
+        game.update(&input);
+        game.step(dt);
+    }
+    let before = allocations();
+    for _ in 0..2400 {
+        game.update(&input);
+        game.step(dt);
+    }
+    let during = allocations() - before;
+    assert_eq!(during, 0, "{during} allocations in 2400 steps of the level");
 }

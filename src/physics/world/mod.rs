@@ -172,6 +172,13 @@ impl World {
         body.predict(Vec3::ZERO, 0.0, self.config.contact_margin);
         self.tree
             .move_object(body.proxy, body.centre, body.radius)?;
+        // Room for every particle as a candidate against one neighbour and for a few pairs, so
+        // the step's buffers do not grow (and a page's wasm memory with them) the first time
+        // bodies meet, seconds into play.
+        grow_by(&mut self.candidate_particles, body.particle_count());
+        grow_by(&mut self.candidates, 4);
+        grow_by(&mut self.pairs, 4);
+        grow_by(&mut self.found, 1);
         self.bodies.push(body);
         Ok(BodyHandle(index))
     }
@@ -514,3 +521,10 @@ fn validate(config: &WorldConfig) -> Result<(), WorldError> {
 }
 
 mod step;
+
+/// Raises a buffer's capacity by `more` over what it already has (`reserve` counts from its
+/// length, which the step clears, and may double: once per body added, that is exponential).
+fn grow_by<T>(v: &mut Vec<T>, more: usize) {
+    let want = v.capacity() + more;
+    v.reserve_exact(want.saturating_sub(v.len()));
+}
