@@ -27,12 +27,25 @@ pub(crate) struct Deformable {
     /// Spacing at which static edges are sampled against this body's faces: half its shortest
     /// surface edge at rest.
     pub feature_spacing: f32,
-    /// Box tree over `triangles`, fitted to `pred`.
+    /// Box tree over `triangles`, fitted to `pred` when `tree_stale` is false.
     pub tree: TriTree,
+    /// Whether `pred` moved since the tree was fitted: it is refitted only for a substep that
+    /// asks it something (a lone cloth never does: 9 % of the self-collision heap's time).
+    pub tree_stale: bool,
     /// Fastest particle at the prediction (m/s), for bounding the motion left in the step.
     pub speed: f32,
     /// Contacts per particle in this substep (counted for [`super::StepStats`], then cleared).
     pub contact_count: Vec<u16>,
+}
+
+impl Deformable {
+    /// Fits the triangle tree to the predicted positions if they moved since it was fitted.
+    pub fn fit_tree(&mut self) {
+        if self.tree_stale {
+            self.tree.refit(&self.pred);
+            self.tree_stale = false;
+        }
+    }
 }
 
 /// A rigid ball.
@@ -118,7 +131,7 @@ impl Body {
                 }
                 self.centre = (lo + hi) * 0.5;
                 self.radius = (hi - lo).length() * 0.5 + d.thickness + margin;
-                d.tree.refit(&d.pred);
+                d.tree_stale = true;
                 d.speed = speed2.sqrt();
             }
             Shape::Ball(b) => {

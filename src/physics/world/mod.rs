@@ -206,6 +206,7 @@ impl World {
         let feature_spacing = (0.5 * shortest).max(desc.thickness);
         let shape = Shape::Deformable(Box::new(Deformable {
             tree: tri_tree::TriTree::new(x, &desc.triangles),
+            tree_stale: false,
             speed: 0.0,
             contact_count: vec![0; n],
             pred: desc.mesh.particles.pos.clone(),

@@ -1,8 +1,8 @@
 //! [`World::step`] and its stages.
 
-use super::body::{Deformable, Shape};
+use super::body::{Body, Deformable, Shape};
 use super::contact::{solve_colliding, solve_resting, Side};
-use super::desc::{StepStats, WorldError};
+use super::desc::{DeformableKind, StepStats, WorldError};
 use super::sweep::{sweep_features, sweep_particles};
 use super::{ball, narrow, BodyHandle, Divergence, World};
 use crate::physics::integrate::check_state;
@@ -197,6 +197,9 @@ impl World {
         self.pairs.sort_unstable();
         self.pairs.dedup();
         self.stats.broad_pairs += self.pairs.len() as u64;
+        for &(i, j) in &self.pairs {
+            fit_trees(&mut self.bodies, i, j);
+        }
         let margin = self.config.contact_margin;
         for &i in &self.awake {
             narrow::body_vs_statics(&mut self.contacts, &self.bodies, &self.statics, i, margin);
@@ -375,6 +378,28 @@ pub(super) struct PairCandidates {
     pub start: u32,
     pub split: u32,
     pub end: u32,
+}
+
+/// Fits the triangle trees a pair's narrow phase searches: both deformables of a pair that is
+/// not cloth against cloth, a soft body against the capsule.
+fn fit_trees(bodies: &mut [Body], i: u32, j: u32) {
+    let uses_tree = |a: &Shape, b: &Shape| match (a, b) {
+        (Shape::Deformable(a), Shape::Deformable(b)) => {
+            a.kind == DeformableKind::Soft || b.kind == DeformableKind::Soft
+        }
+        (Shape::Deformable(a), Shape::Capsule(_)) | (Shape::Capsule(_), Shape::Deformable(a)) => {
+            a.kind == DeformableKind::Soft
+        }
+        _ => false,
+    };
+    if !uses_tree(&bodies[i as usize].shape, &bodies[j as usize].shape) {
+        return;
+    }
+    for k in [i, j] {
+        if let Shape::Deformable(d) = &mut bodies[k as usize].shape {
+            d.fit_tree();
+        }
+    }
 }
 
 /// Gives a deformable's stepper this step's configuration and validates its mesh, once per step.

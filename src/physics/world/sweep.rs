@@ -247,9 +247,12 @@ pub(crate) fn sweep_features(
         let Shape::Deformable(d) = &mut body.shape else {
             continue;
         };
-        if d.kind != DeformableKind::Soft {
+        let near_mesh =
+            |s: &StaticCollider| matches!(s.shape, Static::Mesh(_)) && s.may_touch(centre, radius);
+        if d.kind != DeformableKind::Soft || !statics.iter().any(near_mesh) {
             continue;
         }
+        d.fit_tree();
         let (lo, hi) = d.tree.bounds();
         let pad = pad + d.thickness;
         // A quarter of the narrow phase's spacing: an edge of the body crossing the static edge
