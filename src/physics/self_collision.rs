@@ -60,13 +60,17 @@ impl SelfCollision {
 }
 
 /// A dense spatial hash over particle positions: `start[cell]..start[cell + 1]` indexes
-/// `entries`, the particles of the cells that hash there. Buffers are kept between builds.
+/// `entries`, the particles of the cells that hash there, and `pos`, their positions in the
+/// same order (a search reads a cell's positions from consecutive memory). Buffers are kept
+/// between builds.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct SpatialHash {
     spacing: f32,
     mask: usize,
     start: Vec<u32>,
     entries: Vec<u32>,
+    pos: Vec<Vec3A>,
+    rest: Vec<Vec3A>,
 }
 
 impl SpatialHash {
@@ -83,7 +87,7 @@ impl SpatialHash {
     }
 
     /// Hashes the first `n` positions of `xd` with cells of `spacing`.
-    fn build(&mut self, xd: &[[Vec3A; 2]], n: usize, spacing: f32) {
+    fn build(&mut self, xd: &[[Vec3A; 2]], rest: &[Vec3], n: usize, spacing: f32) {
         self.spacing = spacing;
         let size = (2 * n).next_power_of_two().max(2);
         self.mask = size - 1;
@@ -99,10 +103,13 @@ impl SpatialHash {
             sum += *s;
             *s = sum;
         }
-        for (i, x) in xd[..n].iter().enumerate() {
+        self.pos.resize(n, Vec3A::ZERO);
+        self.rest.resize(n, Vec3A::ZERO);
+        for (i, (x, &r)) in xd[..n].iter().zip(rest).enumerate() {
             let s = self.slot(self.cell(x[0]));
             self.start[s] -= 1;
-            self.entries[self.start[s] as usize] = i as u32;
+            let k = self.start[s] as usize;
+            (self.entries[k], self.pos[k], self.rest[k]) = (i as u32, x[0], r.into());
         }
     }
 }
@@ -148,6 +155,8 @@ impl Pairs {
 }
 
 /// Finds the pairs within `SEARCH_MARGIN` thicknesses at the predicted positions (each once).
+/// Particles are visited cell by cell in the hash's order, so the particles of one cell share
+/// the lookup of their 14 neighbour cells and read them from consecutive memory.
 fn find_pairs(
     sc: &SelfCollision,
     xd: &[[Vec3A; 2]],
@@ -157,25 +166,44 @@ fn find_pairs(
 ) {
     // Pairs a little farther apart may still close in on each other during the sweeps.
     let t = sc.thickness * SEARCH_MARGIN;
-    hash.build(xd, n, t);
+    hash.build(xd, &sc.rest, n, t);
     pairs.clear();
-    for (i, x) in xd[..n].iter().enumerate() {
-        let [cx, cy, cz] = hash.cell(x[0]);
+    let mut cell = None;
+    let mut ranges = [(0usize, 0usize); FORWARD.len()];
+    for ((&i, &x), &rest) in hash.entries.iter().zip(&hash.pos).zip(&hash.rest) {
+        let here = hash.cell(x);
+        if cell != Some(here) {
+            cell = Some(here);
+            let [cx, cy, cz] = here;
+            let mut slots = [usize::MAX; FORWARD.len()];
+            for (k, [dx, dy, dz]) in FORWARD.into_iter().enumerate() {
+                let s = hash.slot([cx + dx, cy + dy, cz + dz]);
+                // Two cells hashed to one slot: visit it once, or its pairs come twice.
+                ranges[k] = if slots[..k].contains(&s) {
+                    (0, 0)
+                } else {
+                    (hash.start[s] as usize, hash.start[s + 1] as usize)
+                };
+                slots[k] = s;
+            }
+        }
         // Its own cell (later particles only) and the 13 neighbour cells "ahead" of it: every
         // pair in different cells is met from exactly one side.
-        for (k, [dx, dy, dz]) in FORWARD.iter().enumerate() {
-            let s = hash.slot([cx + dx, cy + dy, cz + dz]);
-            let (from, to) = (hash.start[s] as usize, hash.start[s + 1] as usize);
-            for &j in &hash.entries[from..to] {
-                let ju = j as usize;
-                let ahead = k > 0 || ju > i;
+        for (k, &(from, to)) in ranges.iter().enumerate() {
+            let cell = (
+                &hash.entries[from..to],
+                &hash.pos[from..to],
+                &hash.rest[from..to],
+            );
+            for ((&j, &y), &r) in cell.0.iter().zip(cell.1).zip(cell.2) {
+                let ahead = k > 0 || j > i;
                 // Pairs this close at rest are neighbours the springs already keep apart.
                 if ahead
-                    && ju != i
-                    && (xd[ju][0] - x[0]).length_squared() < t * t
-                    && sc.rest[ju].distance_squared(sc.rest[i]) >= t * t
+                    && j != i
+                    && (y - x).length_squared() < t * t
+                    && (r - rest).length_squared() >= t * t
                 {
-                    pairs.push([i as u32, j]);
+                    pairs.push([i, j]);
                 }
             }
         }
