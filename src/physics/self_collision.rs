@@ -190,12 +190,12 @@ fn find_pairs(
         // Its own cell (later particles only) and the 13 neighbour cells "ahead" of it: every
         // pair in different cells is met from exactly one side.
         for (k, &(from, to)) in ranges.iter().enumerate() {
-            let cell = (
+            let (js, ys, rs) = (
                 &hash.entries[from..to],
                 &hash.pos[from..to],
                 &hash.rest[from..to],
             );
-            for ((&j, &y), &r) in cell.0.iter().zip(cell.1).zip(cell.2) {
+            for ((&j, &y), &r) in js.iter().zip(ys).zip(rs) {
                 let ahead = k > 0 || j > i;
                 // Pairs this close at rest are neighbours the springs already keep apart.
                 if ahead

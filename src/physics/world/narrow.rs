@@ -28,10 +28,15 @@ fn push(
         impulse: 0.0,
     };
     if evaluate(&mut c, bodies, statics, true, reach) {
-        c.material = material_of(bodies, statics, a).combine(material_of(bodies, statics, b));
-        c.vn0 = start_velocity(bodies, &c);
-        out.push(c);
+        keep(out, bodies, statics, c);
     }
+}
+
+/// Completes an evaluated contact with its material and start velocity and keeps it.
+fn keep(out: &mut Vec<Contact>, bodies: &[Body], statics: &[StaticCollider], mut c: Contact) {
+    c.material = material_of(bodies, statics, c.a).combine(material_of(bodies, statics, c.b));
+    c.vn0 = start_velocity(bodies, &c);
+    out.push(c);
 }
 
 fn material_of(bodies: &[Body], statics: &[StaticCollider], side: Side) -> super::desc::Material {
@@ -59,21 +64,22 @@ pub(crate) fn body_vs_statics(
         let k = k as u32;
         match &body.shape {
             Shape::Deformable(d) => {
+                // The collider is asked once per particle, and only a hit builds a contact
+                // (what `evaluate` would find at the prediction, without asking again).
                 for (p, &x) in d.pred.iter().enumerate() {
-                    // Most particles of a body near a collider are clear of it: one distance
-                    // query rejects them before a contact is built.
-                    if s.nearest(x, d.thickness + reach).is_none() {
+                    let Some(hit) = s.nearest(x, d.thickness + reach) else {
                         continue;
-                    }
-                    let p = p as u32;
-                    push(
-                        out,
-                        bodies,
-                        statics,
-                        Side::Particle(i, p),
-                        Side::Static(k),
-                        reach,
-                    );
+                    };
+                    let c = Contact {
+                        a: Side::Particle(i, p as u32),
+                        b: Side::Static(k),
+                        normal: hit.normal,
+                        depth: d.thickness - hit.distance,
+                        vn0: 0.0,
+                        material: super::desc::Material::DEFAULT,
+                        impulse: 0.0,
+                    };
+                    keep(out, bodies, statics, c);
                 }
             }
             Shape::Ball(_) => push(out, bodies, statics, Side::Ball(i), Side::Static(k), reach),

@@ -31,8 +31,9 @@ impl World {
     /// 7. **Sweep** (also between 5 and 6): each particle's motion over the substep, start to
     ///    end, is swept against the static colliders (planes included); one that entered a
     ///    surface goes back to the entry point on the side it came from and loses its speed into
-    ///    the surface, so no particle crosses a wall, however fast and however thin. Likewise a static mesh's edge
-    ///    or corner that passed through a soft body's face pushes that face back.
+    ///    the surface, so no particle crosses a wall, however fast and however thin. Likewise a
+    ///    static mesh's edge or corner that passed through a soft body's face pushes that face
+    ///    back.
     ///
     /// After the substeps, every awake soft body or cloth is checked: a non-finite state or a
     /// particle faster than the step's `runaway_speed` puts the body back where it ended the last
@@ -383,16 +384,13 @@ pub(super) struct PairCandidates {
 /// Fits the triangle trees a pair's narrow phase searches: both deformables of a pair that is
 /// not cloth against cloth, a soft body against the capsule.
 fn fit_trees(bodies: &mut [Body], i: u32, j: u32) {
-    let uses_tree = |a: &Shape, b: &Shape| match (a, b) {
-        (Shape::Deformable(a), Shape::Deformable(b)) => {
-            a.kind == DeformableKind::Soft || b.kind == DeformableKind::Soft
-        }
-        (Shape::Deformable(a), Shape::Capsule(_)) | (Shape::Capsule(_), Shape::Deformable(a)) => {
-            a.kind == DeformableKind::Soft
+    let soft_under_capsule = match (&bodies[i as usize].shape, &bodies[j as usize].shape) {
+        (Shape::Deformable(d), Shape::Capsule(_)) | (Shape::Capsule(_), Shape::Deformable(d)) => {
+            d.kind == DeformableKind::Soft
         }
         _ => false,
     };
-    if !uses_tree(&bodies[i as usize].shape, &bodies[j as usize].shape) {
+    if !(soft_under_capsule || narrow::uses_candidates(bodies, (i, j))) {
         return;
     }
     for k in [i, j] {
