@@ -25,7 +25,7 @@ const USAGE: &str = "usage:
       one native case of the Bullet side-by-side bench as JSON (`cargo xtask peers` runs them all)
   wobble pile [--cubes N] [--seconds S] [--every E]
       the game's jelly cubes dropped into a walled pen: contacts, cost and penetration every E s
-      (defaults 200 cubes, 3 s, 0.25 s; 200 cubes cost about 0.1 s of CPU per simulated step)
+      (defaults 200 cubes, 3 s, 0.25 s; 200 cubes cost 20-45 ms per simulated step on 2 cores)
   wobble replay --input FILE.json [--scene NAME|FILE.json] [--steps N] [--trace OUT.csv]
       play recorded input in the game; prints the state hash (the page's wobble.replay(url)
       prints the same), the camera's minimum clearance and the physics ms per step

@@ -11,7 +11,8 @@ pub const MAX_PARTICLES: usize = 250_000;
 pub const MAX_SPRINGS: usize = 2_000_000;
 /// Bodies in all: boxes, spheres, jellies, cloths and the dropper's `max_cubes`.
 pub const MAX_BODIES: usize = 4_096;
-/// Point lights (shadow maps draw the first [`crate::render::MAX_LIGHTS`] of them).
+/// Point lights (a frame draws the sun and the first [`crate::render::MAX_LIGHTS`] - 1 of them,
+/// in both shadow modes).
 pub const MAX_POINT_LIGHTS: usize = 64;
 /// Animated characters.
 pub const MAX_CHARACTERS: usize = 64;
