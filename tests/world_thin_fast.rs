@@ -307,16 +307,19 @@ fn five_stacked_cubes_settle_and_sleep_within_ten_seconds() {
     let asleep = asleep_at.expect("the stack never slept in 10 s");
     assert!(asleep <= 10.0);
     assert!(drift < 0.01, "the top cube drifted {drift} m");
-    // Known miss: the landing gains about 0.5 J (0.23 %), from the soft-soft contacts.
+    // Known miss: the landing gains 0.47 J (0.23 %) while the bottom cube compresses under four
+    // others: each substep the resting contacts push out what the spring solve let in, and at
+    // 8 substeps the two do not cancel (none at 9 or more substeps, or under three cubes).
     assert!(rise <= STACK_GAIN * e0.abs(), "energy rose {rise} J");
 }
 
-/// The largest energy gain measured on landing stacks (a fraction of the start), see the stack
-/// test: above f32 rounding, a known miss.
+/// The largest energy gain measured on landing stacks of five (a fraction of the start), see the
+/// stack test: above f32 rounding, a known miss.
 const STACK_GAIN: f64 = 0.005;
 
 /// 200 game cubes dropped in layers into the pen: the heap's total energy never rises above the
-/// start (kinetic, springs and height), where it once went from 8.5 kJ to 484 kJ at 5 s.
+/// start (kinetic, springs and height), where it once went from 8.5 kJ to 484 kJ at 5 s (and,
+/// while drops could start with overlapping skins, rose 14.8 J in the first step).
 #[test]
 fn two_hundred_cubes_piling_in_a_pen_never_gain_energy() {
     use wobble::bench::pile::{inner_half_for, pen_config, Pen};
@@ -333,5 +336,5 @@ fn two_hundred_cubes_piling_in_a_pen_never_gain_energy() {
         }
     }
     println!("200-cube pen, 6 s: energy rise {rise:.3} J of {e0:.1} J, fastest particle {fastest:.2} m/s");
-    assert!(rise <= STACK_GAIN * e0.abs(), "energy rose {rise} J");
+    assert!(rise <= ENERGY_ROUNDING * e0.abs(), "energy rose {rise} J");
 }

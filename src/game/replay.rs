@@ -23,7 +23,10 @@ pub const MAX_REPLAY_STEPS: u64 = 432_000;
 
 /// A parsed, validated replay.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a replay object with keys scene, inputs"
+)]
 pub struct Replay {
     /// Scene it was recorded in (a built-in name or a file); the command line may override it.
     #[serde(default)]
@@ -34,7 +37,10 @@ pub struct Replay {
 
 /// Controls held for a number of fixed steps.
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a replay entry object with keys steps, movement, run, jump, look, zoom, throw, grab, pointer"
+)]
 pub struct ReplayEntry {
     /// Fixed steps this entry lasts (>= 1).
     #[serde(default = "one")]

@@ -23,9 +23,10 @@ const USAGE: &str = "usage:
   wobble peers cloth --n N --k K --substeps S --iterations I --tethers 0|1 [--runs R] [--frames F]
   wobble peers sphere|heap [--runs R] [--frames F]
       one native case of the Bullet side-by-side bench as JSON (`cargo xtask peers` runs them all)
-  wobble pile [--cubes N] [--seconds S] [--every E]
+  wobble pile [--cubes N] [--seconds S] [--every E] [--asleep]
       the game's jelly cubes dropped into a walled pen: contacts, cost and penetration every E s
-      (defaults 200 cubes, 3 s, 0.25 s; 200 cubes cost 20-45 ms per simulated step on 2 cores)
+      (defaults 200 cubes, 3 s, 0.25 s; 200 cubes cost 20-45 ms per simulated step on 2 cores);
+      --asleep then puts every cube to sleep and adds a row for E s of the sleeping pile
   wobble replay --input FILE.json [--scene NAME|FILE.json] [--steps N] [--trace OUT.csv]
       play recorded input in the game; prints the state hash (the page's wobble.replay(url)
       prints the same), the camera's minimum clearance and the physics ms per step
@@ -108,7 +109,7 @@ const COMMAND_FLAGS: &[(&str, &[&str], &[&str])] = &[
         ],
         &[],
     ),
-    ("pile", &["cubes", "seconds", "every"], &[]),
+    ("pile", &["cubes", "seconds", "every"], &["asleep"]),
     ("replay", &["input", "scene", "steps", "trace"], &[]),
     ("soak", &["scene", "seconds"], &[]),
     ("assets", &["out"], &[]),
@@ -119,11 +120,12 @@ const COMMAND_FLAGS: &[(&str, &[&str], &[&str])] = &[
 /// unknown flag, a repeated one, a value flag without its value or a switch given one is an
 /// error that names it.
 struct Flags<'a> {
+    command: &'a str,
     pairs: Vec<(&'a str, Option<&'a str>)>,
 }
 
 impl<'a> Flags<'a> {
-    fn parse(command: &str, args: &'a [String]) -> Result<Self, String> {
+    fn parse(command: &'a str, args: &'a [String]) -> Result<Self, String> {
         let (valued, switches) = COMMAND_FLAGS
             .iter()
             .find(|(c, _, _)| *c == command)
@@ -163,7 +165,7 @@ impl<'a> Flags<'a> {
                 ));
             }
         }
-        Ok(Self { pairs })
+        Ok(Self { command, pairs })
     }
 
     fn switch(&self, name: &str) -> bool {
@@ -186,7 +188,7 @@ impl<'a> Flags<'a> {
         self.get(name)
             .map(|v| {
                 v.parse()
-                    .map_err(|_| format!("--{name} `{v}` is not a valid number"))
+                    .map_err(|_| format!("{}: --{name} `{v}` is not a valid number", self.command))
             })
             .transpose()
     }
@@ -313,8 +315,17 @@ fn hash(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
 
 fn peers(problem: Option<&str>, flags: &Result<Flags<'_>, String>) -> Result<(), String> {
     let flags = flags.as_ref().map_err(Clone::clone)?;
-    let runs: u32 = flags.number("runs")?.unwrap_or(3);
-    let frames: u32 = flags.number("frames")?.unwrap_or(180);
+    let runs: i64 = flags.number("runs")?.unwrap_or(3);
+    let frames: i64 = flags.number("frames")?.unwrap_or(180);
+    if !(1..=100).contains(&runs) {
+        return Err(format!("peers: --runs {runs} must be within 1..=100"));
+    }
+    if !(1..=100_000).contains(&frames) {
+        return Err(format!(
+            "peers: --frames {frames} must be within 1..=100000"
+        ));
+    }
+    let (runs, frames) = (runs as u32, frames as u32);
     let json = match problem {
         Some("cloth") => {
             let n = flags.number("n")?.ok_or("--n is required")?;
@@ -345,21 +356,28 @@ fn peers(problem: Option<&str>, flags: &Result<Flags<'_>, String>) -> Result<(),
 
 fn pile(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
     let flags = flags.as_ref().map_err(Clone::clone)?;
-    let cubes = flags.number("cubes")?.unwrap_or(200);
-    let seconds = flags.number("seconds")?.unwrap_or(3.0);
-    let every = flags.number("every")?.unwrap_or(0.25);
+    let (cubes, seconds, every) = pile_args(flags)?;
+    super::pile_native::run(cubes, seconds, every, flags.switch("asleep"))
+}
+
+/// `wobble pile`'s cube count, duration and sample interval, checked.
+fn pile_args(flags: &Flags<'_>) -> Result<(u32, f32, f32), String> {
+    // Signed, so `--cubes -1` gets the range in its error.
+    let cubes: i64 = flags.number("cubes")?.unwrap_or(200);
+    let seconds: f32 = flags.number("seconds")?.unwrap_or(3.0);
     if !(1..=5000).contains(&cubes) {
         return Err(format!("pile: --cubes {cubes} must be within 1..=5000"));
     }
     if !(seconds > 0.0 && seconds <= 600.0) {
         return Err(format!("pile: --seconds {seconds} must be in (0, 600]"));
     }
+    let every = flags.number("every")?.unwrap_or(seconds.min(0.25));
     if !(every > 0.0 && every <= seconds) {
         return Err(format!(
             "pile: --every {every} must be in (0, seconds] (seconds is {seconds})"
         ));
     }
-    super::pile_native::run(cubes, seconds, every)
+    Ok((cubes as u32, seconds, every))
 }
 
 /// Steps of the determinism run when `--steps` is not given.
@@ -430,6 +448,41 @@ mod tests {
         assert!(parse_size("0x10").is_err());
         assert!(parse_size("10").is_err());
         assert!(parse_size("99999x10").is_err());
+    }
+
+    #[test]
+    fn pile_and_peers_numbers_are_checked_with_their_range() {
+        let pile = |args: &[&str]| {
+            let args = strings(args);
+            pile_args(&Flags::parse("pile", &args).expect("parses"))
+        };
+        assert_eq!(pile(&[]), Ok((200, 3.0, 0.25)));
+        // A short run samples once at its end by default.
+        assert_eq!(pile(&["--seconds", "0.1"]), Ok((200, 0.1, 0.1)));
+        for (args, message) in [
+            (
+                &["--cubes", "-1"][..],
+                "pile: --cubes -1 must be within 1..=5000",
+            ),
+            (
+                &["--cubes", "99999999999"][..],
+                "pile: --cubes 99999999999 must be within",
+            ),
+            (
+                &["--cubes", "lots"][..],
+                "pile: --cubes `lots` is not a valid number",
+            ),
+            (
+                &["--seconds", "0.1", "--every", "1"][..],
+                "pile: --every 1 must be in",
+            ),
+        ] {
+            let err = pile(args).expect_err("rejected");
+            assert!(err.starts_with(message), "{args:?}: {err}");
+        }
+        let args = strings(&["--runs", "0"]);
+        let err = peers(Some("heap"), &Flags::parse("peers", &args)).expect_err("rejected");
+        assert_eq!(err, "peers: --runs 0 must be within 1..=100");
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! The peer bench's problems for JavaScript (`web/bench/peers.mjs` times them next to ammo.js).
 
 use crate::bench::peers::{PeerCloth, PeerHeap, PeerSetting, PeerSphere};
+use crate::bench::pile::{inner_half_for, pen_config, Pen};
 use wasm_bindgen::prelude::*;
 
 /// The hanging peer cloth (see [`PeerCloth`]).
@@ -121,5 +122,49 @@ impl PeerSphereJs {
     #[wasm_bindgen(js_name = centreHeight)]
     pub fn centre_height(&self) -> f32 {
         self.0.centre_height()
+    }
+}
+
+/// The pen of game jellies (see [`Pen`]; `web/bench/pile.mjs` times it next to `wobble pile`).
+#[wasm_bindgen(js_name = PilePen)]
+pub struct PilePenJs(Pen);
+
+#[wasm_bindgen(js_class = PilePen)]
+impl PilePenJs {
+    /// `cubes` (1..=5000) jelly cubes about to drop into their pen.
+    #[wasm_bindgen(constructor)]
+    pub fn new(cubes: u32) -> Result<PilePenJs, JsError> {
+        if !(1..=5000).contains(&cubes) {
+            return Err(JsError::new(&format!(
+                "PilePen: {cubes} cubes, expected 1..=5000"
+            )));
+        }
+        Pen::new(cubes, pen_config(inner_half_for(cubes)))
+            .map(Self)
+            .map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// One 1/60 s step; false on an error.
+    pub fn step(&mut self) -> bool {
+        self.0.world.step(1.0 / 60.0).is_ok()
+    }
+
+    /// Contacts per substep in the last step.
+    #[wasm_bindgen(js_name = contactsPerSubstep)]
+    pub fn contacts_per_substep(&self) -> f64 {
+        let s = self.0.world.stats();
+        s.contacts as f64 / f64::from(s.substeps.max(1))
+    }
+
+    /// Bodies awake in the last step.
+    pub fn awake(&self) -> u32 {
+        self.0.world.stats().bodies_awake
+    }
+
+    /// Puts every cube to sleep; false on an error.
+    #[wasm_bindgen(js_name = sleepAll)]
+    pub fn sleep_all(&mut self) -> bool {
+        let pen = &mut self.0;
+        pen.cubes.iter().all(|&h| pen.world.put_to_sleep(h).is_ok())
     }
 }

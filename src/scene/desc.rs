@@ -5,7 +5,10 @@ use serde::Deserialize;
 
 /// A whole scene: what the page and the screenshot tool build a world from.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a scene object with keys name, camera, sun, point_lights, ambient, sky, ground, world, boxes, spheres, jellies, cloths, dropper, player, characters, materials"
+)]
 pub struct SceneDesc {
     /// Short name, shown in stats and used by `--scene`.
     pub name: String,
@@ -64,7 +67,10 @@ pub struct SceneDesc {
 /// An animated character: a model playing one of its clips where it stands, or walking a
 /// looping path on a capsule of its own (then its clips follow its speed).
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a character object with keys model, position, yaw_degrees, clip, time, speed, path, walk_speed"
+)]
 pub struct CharacterDesc {
     /// A built-in model (`character`) or a glTF file's path, relative to the scene file.
     pub model: String,
@@ -122,7 +128,10 @@ fn one() -> f32 {
 /// A square area over which more of the game's 0.5 m jelly cubes are dropped in layers, on
 /// demand: the first layer 0.6 m above the highest particle of any jelly already there.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a dropper object with keys centre, half_width, count, max_cubes, initial"
+)]
 pub struct DropperDesc {
     /// Centre of the area (x, z), metres.
     pub centre: [f32; 2],
@@ -163,7 +172,10 @@ pub enum NormalMode {
 
 /// A soft body built from a triangle mesh (seed, Appendix A).
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a jelly object with keys shape, mesh, node, open, centre, size, color, normals, crease_degrees, stiffness, velocity"
+)]
 pub struct JellyDesc {
     /// Cube or ball (or a `mesh` instead).
     #[serde(default)]
@@ -212,7 +224,10 @@ fn default_cloth_stiffness() -> f32 {
 
 /// A rectangular cloth: a grid of particles `spacing` apart along two axes from `origin`.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a cloth sheet object with keys origin, u_axis, v_axis, spacing, resolution, pinned, tethers, stiffness, color, normals"
+)]
 pub struct ClothSheetDesc {
     /// Corner at grid (0, 0), metres.
     pub origin: [f32; 3],
@@ -245,7 +260,10 @@ pub struct ClothSheetDesc {
 
 /// A look-at camera.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a camera object with keys eye, target, fov_y_degrees, near, mode, spring"
+)]
 pub struct CameraDesc {
     /// Eye position, metres.
     pub eye: [f32; 3],
@@ -270,7 +288,10 @@ fn default_near() -> f32 {
 
 /// A directional light.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a sun object with keys direction, color, intensity"
+)]
 pub struct SunDesc {
     /// Direction the light travels (from the sun towards the ground).
     pub direction: [f32; 3],
@@ -282,7 +303,10 @@ pub struct SunDesc {
 
 /// A point light with a finite reach.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a point light object with keys position, color, intensity, range"
+)]
 pub struct PointLightDesc {
     /// Position, metres.
     pub position: [f32; 3],
@@ -296,7 +320,10 @@ pub struct PointLightDesc {
 
 /// Hemisphere ambient: sky colour from above, ground colour from below.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "an ambient object with keys sky, ground, intensity"
+)]
 pub struct AmbientDesc {
     /// sRGB colour of light from the sky (also the background).
     pub sky: [f32; 3],
@@ -308,7 +335,10 @@ pub struct AmbientDesc {
 
 /// The background sky and the fog that fades distant surfaces into its horizon.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a sky object with keys zenith, horizon, fog_density"
+)]
 pub struct SkyDesc {
     /// sRGB colour seen straight up.
     pub zenith: [f32; 3],
@@ -321,7 +351,10 @@ pub struct SkyDesc {
 
 /// A square checkered ground plane at y = 0.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a ground object with keys half_size, color, tile, terrain"
+)]
 pub struct GroundDesc {
     /// Half the side length, metres.
     pub half_size: f32,
@@ -337,7 +370,10 @@ pub struct GroundDesc {
 
 /// Heightfield terrain: smooth hills (or dips) summed over the ground square.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a terrain object with keys resolution, hills"
+)]
 pub struct TerrainDesc {
     /// Height samples along each side (2..=257).
     pub resolution: u32,
@@ -348,7 +384,10 @@ pub struct TerrainDesc {
 
 /// One smooth bump: `height * (1 - (d / radius)^2)^2` within `radius` of `centre`.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a hill object with keys centre, radius, height"
+)]
 pub struct HillDesc {
     /// (x, z) of the top, metres.
     pub centre: [f32; 2],
@@ -360,7 +399,10 @@ pub struct HillDesc {
 
 /// Simulation settings of a scene.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a world object with keys gravity, fixed_dt"
+)]
 pub struct WorldDesc {
     /// Gravity, m/s^2.
     pub gravity: [f32; 3],
@@ -379,7 +421,10 @@ impl Default for WorldDesc {
 
 /// An oriented box.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a box object with keys centre, half_extents, yaw_degrees, pitch_degrees, color, casts_shadow"
+)]
 pub struct BoxDesc {
     /// Centre, metres.
     pub centre: [f32; 3],
@@ -399,10 +444,16 @@ pub struct BoxDesc {
 }
 
 impl BoxDesc {
-    /// The box's orientation: the yaw, then the tilt.
+    /// The box's orientation: the yaw, then the tilt (as `Quat::from_rotation_y` and `_x`, with
+    /// libm's sine and cosine so native and wasm colliders agree to the bit; std's call the
+    /// platform's, which differ in the last bit for about 2 % of angles).
     pub fn rotation(&self) -> glam::Quat {
-        glam::Quat::from_rotation_y(self.yaw_degrees.to_radians())
-            * glam::Quat::from_rotation_x(-self.pitch_degrees.to_radians())
+        let half = |degrees: f32| {
+            let a = 0.5 * degrees.to_radians();
+            (libm::sinf(a), libm::cosf(a))
+        };
+        let ((sy, cy), (sx, cx)) = (half(self.yaw_degrees), half(-self.pitch_degrees));
+        glam::Quat::from_xyzw(0.0, sy, 0.0, cy) * glam::Quat::from_xyzw(sx, 0.0, 0.0, cx)
     }
 
     /// Places the unit box (±1, [`crate::scene::shapes::unit_box`]): scale by the half
@@ -423,7 +474,10 @@ fn default_true() -> bool {
 
 /// A sphere; with a velocity it is a dynamic ball that bounces on the ground.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a sphere object with keys centre, radius, color, velocity, restitution, mass, casts_shadow"
+)]
 pub struct SphereDesc {
     /// Centre, metres.
     pub centre: [f32; 3],

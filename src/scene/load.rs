@@ -938,8 +938,11 @@ mod tests {
             "{err}"
         );
         let err = edited("basic", |j| j["camera"] = serde_json::json!(3));
+        assert!(!err.contains("CameraDesc"), "{err}");
         assert!(
-            err.contains("`camera`: invalid type: integer `3`, expected an object"),
+            err.contains(
+                "`camera`: invalid type: integer `3`, expected a camera object with keys eye,"
+            ),
             "{err}"
         );
         let err = parse_scene("tail.json", "{} trailing")

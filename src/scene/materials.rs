@@ -5,7 +5,11 @@ use serde::Deserialize;
 
 /// How a surface meets others (physics) and shines (rendering).
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields, default)]
+#[serde(
+    deny_unknown_fields,
+    default,
+    expecting = "a surface object with keys restitution, friction, specular"
+)]
 pub struct SurfaceDesc {
     /// Bounce, 0..=1.
     pub restitution: f32,
@@ -33,7 +37,11 @@ impl Default for SurfaceDesc {
 
 /// The game's jelly: its surface plus how its soft body is built.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields, default)]
+#[serde(
+    deny_unknown_fields,
+    default,
+    expecting = "a jelly material object with keys surface, particle_mass, centre_mass, damping, skin"
+)]
 pub struct JellyMaterialDesc {
     /// Contact and shine.
     pub surface: SurfaceDesc,
@@ -62,7 +70,11 @@ impl Default for JellyMaterialDesc {
 
 /// The game's cloth: its surface plus how its sheet is built.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields, default)]
+#[serde(
+    deny_unknown_fields,
+    default,
+    expecting = "a cloth material object with keys surface, particle_mass, stretch_damping, shear_damping, bend_damping, thickness"
+)]
 pub struct ClothMaterialDesc {
     /// Contact and shine.
     pub surface: SurfaceDesc,
@@ -94,7 +106,11 @@ impl Default for ClothMaterialDesc {
 
 /// Every tuning constant of a scene.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields, default)]
+#[serde(
+    deny_unknown_fields,
+    default,
+    expecting = "a materials object with keys ground, boxes, spheres, balls, thrown, player, jelly, cloth, air_drag"
+)]
 pub struct MaterialsDesc {
     /// The ground plane or terrain.
     pub ground: SurfaceDesc,

@@ -4,7 +4,10 @@ use serde::Deserialize;
 
 /// The player: a kinematic capsule the controls drive.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a player object with keys spawn, yaw_degrees, radius, height, mass, walk_speed, run_speed, jump_speed, slope_limit_degrees, color, model"
+)]
 pub struct PlayerDesc {
     /// Where its feet stand at the start, metres.
     pub spawn: [f32; 3],
@@ -79,7 +82,11 @@ pub enum CameraMode {
 /// The seed's third-person camera (its Appendix A): a point mass tied to the player's head by a
 /// spring of natural length `length`, stiffness and axial damping, acting on the camera only.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(default, deny_unknown_fields)]
+#[serde(
+    default,
+    deny_unknown_fields,
+    expecting = "a spring object with keys length, stiffness, damping, mass, gravity, friction, radius, pitch_degrees, head"
+)]
 pub struct SpringDesc {
     /// Natural length: the distance at which the spring pulls no more, metres.
     pub length: f32,

@@ -143,7 +143,7 @@ pub fn cube_grid(n: u32) -> Shape {
 
 /// A UV sphere of radius 1 as modelling packages export it: `segments` columns and `rings` rows
 /// of vertices with the seam column duplicated and a full row of copies at each pole, positions
-/// from f64 sin/cos (so seam and pole copies differ by rounding). `build_soft_body` welds it.
+/// from f64 sine and cosine (so seam and pole copies differ by rounding). `build_soft_body` welds it.
 pub fn uv_sphere(segments: u32, rings: u32) -> Shape {
     let (segments, rings) = (segments.max(3), rings.max(2));
     let mut positions = Vec::with_capacity(((rings + 1) * (segments + 1)) as usize);
@@ -151,11 +151,14 @@ pub fn uv_sphere(segments: u32, rings: u32) -> Shape {
         let theta = std::f64::consts::PI * f64::from(r) / f64::from(rings);
         for s in 0..=segments {
             let phi = std::f64::consts::TAU * f64::from(s) / f64::from(segments);
-            positions.push(Vec3::new(
-                (theta.sin() * phi.cos()) as f32,
-                theta.cos() as f32,
-                (theta.sin() * phi.sin()) as f32,
-            ));
+            // libm's, so native and wasm builds make the same mesh.
+            let (st, ct, sp, cp) = (
+                libm::sin(theta),
+                libm::cos(theta),
+                libm::sin(phi),
+                libm::cos(phi),
+            );
+            positions.push(Vec3::new((st * cp) as f32, ct as f32, (st * sp) as f32));
         }
     }
     let id = |r: u32, s: u32| r * (segments + 1) + s;

@@ -272,6 +272,12 @@ test('physics in wasm is bit-identical to native', async () => {
     console.log(`level (collision world) hash after 240 steps: wasm ${level}, native ${levelNative}`);
     assert.match(levelNative, /^[0-9a-f]{16}$/);
     assert.equal(level, levelNative);
+    // The pile's drops are turned with libm's sine and cosine: with std's they differed from
+    // native in the last bit, and the heap with them.
+    const pile = await browser.page.evaluate((n) => window.wobble.sceneHash('pile', n), 120);
+    const pileNative = execFileSync(BIN, ['hash', '--scene', 'pile', '--steps', '120'], { encoding: 'utf8' }).trim();
+    console.log(`pile hash after 120 steps: wasm ${pile}, native ${pileNative}`);
+    assert.equal(pile, pileNative);
   } finally {
     await browser.close();
   }

@@ -25,8 +25,11 @@ const USAGE: &str = "usage: cargo xtask <command>
   soak [--seconds S]             every built-in scene for S simulated seconds (default one
                                  hour) headless, physics only, into docs/soak.md
   lab [--quick]                  run the physics accuracy lab into docs/lab
-  bench [--springs-only]         the criterion benchmarks, then spring evaluations per second
+  bench [--springs-only] [--pile-only]
+                                 the criterion benchmarks, then spring evaluations per second
                                  native and in node's wasm with and without SIMD (docs/springs.md)
+                                 and the jelly pens native and in node's wasm (docs/pile.md);
+                                 a flag runs that part alone
   peers [--sizes 32,64,128]      Wobble next to Bullet (ammo.js) in node, Chromium and native
                                  into docs/peers.md (about 10 minutes)";
 
@@ -44,7 +47,7 @@ fn main() -> ExitCode {
         (Some("test"), _) => test::run(flag("--update-references")),
         (Some("lab"), _) => lab(flag("--quick")),
         (Some("peers"), _) => peers(option_value(&args, "--sizes").unwrap_or("32,64,128")),
-        (Some("bench"), _) => bench(flag("--springs-only")),
+        (Some("bench"), _) => bench(flag("--springs-only"), flag("--pile-only")),
         (Some("soak"), _) => soak(option_value(&args, "--seconds").unwrap_or("3600")),
         (Some("fuzz"), _) => match option_value(&args, "--minutes").map(str::parse::<f64>) {
             None => fuzz::run(10.0, option_value(&args, "--target")),
@@ -78,26 +81,34 @@ fn native_binary(root: &std::path::Path, profile: &str) -> String {
     target.join(profile).join("wobble").display().to_string()
 }
 
-/// Criterion, then the spring-rate bench of `web/bench/springs.mjs` over native and both wasm builds.
-fn bench(springs_only: bool) -> Result<(), String> {
+/// Criterion, then the spring-rate bench of `web/bench/springs.mjs` over native and both wasm
+/// builds, then the pens of `web/bench/pile.mjs`; `--springs-only` or `--pile-only` runs one.
+fn bench(springs_only: bool, pile_only: bool) -> Result<(), String> {
     let root = repo_root();
-    if !springs_only {
+    if !(springs_only || pile_only) {
         command::run(command::cargo().args(["bench", "-p", "wobble"]))?;
     }
     setup::ensure_wasm_tools(&root)?;
     setup::ensure_npm(&root)?;
     wasm::build(&root)?;
-    wasm::build_scalar(&root)?;
+    if !pile_only {
+        wasm::build_scalar(&root)?;
+    }
     command::run(command::cargo().args(["build", "--release", "-p", "wobble", "--bin", "wobble"]))?;
-    let mut node = std::process::Command::new("node");
-    node.current_dir(&root).args([
-        "web/bench/springs.mjs",
-        "--native",
-        &native_binary(&root, "release"),
-        "--out",
-        "docs/springs.md",
-    ]);
-    command::run(&mut node)
+    let native = native_binary(&root, "release");
+    let scripts = [
+        ("web/bench/springs.mjs", "docs/springs.md", !pile_only),
+        ("web/bench/pile.mjs", "docs/pile.md", !springs_only),
+    ];
+    for (script, out, wanted) in scripts {
+        if wanted {
+            let mut node = std::process::Command::new("node");
+            node.current_dir(&root)
+                .args([script, "--native", &native, "--out", out]);
+            command::run(&mut node)?;
+        }
+    }
+    Ok(())
 }
 
 /// Builds the release wasm and native binary, serves the repository and runs the node harness.
@@ -130,7 +141,7 @@ const COMMAND_FLAGS: &[(&str, &[&str], &[&str])] = &[
     ("serve", &["--port", "--host"], &[]),
     ("test", &[], &["--update-references"]),
     ("lab", &[], &["--quick"]),
-    ("bench", &[], &["--springs-only"]),
+    ("bench", &[], &["--springs-only", "--pile-only"]),
     ("peers", &["--sizes"], &[]),
     ("fuzz", &["--minutes", "--target"], &[]),
     ("soak", &["--seconds"], &[]),

@@ -35,6 +35,8 @@ pub(crate) struct Contact {
     pub material: Material,
     /// Normal impulse accumulated by the colliding solver.
     pub impulse: f32,
+    /// Normal impulse accumulated by the resting solver's passes (never below zero).
+    pub resting_impulse: f32,
 }
 
 /// Position and radius of side `a` (for the capsule, its lower end: its feet against a surface).
@@ -329,9 +331,10 @@ pub(crate) fn solve_colliding(
 }
 
 /// Stage 6: every contact still overlapping after integration is pushed apart (positional
-/// correction split by inverse mass) and loses its approaching normal velocity (fully inelastic),
-/// then Coulomb friction acts with the normal impulse that took; a last pass puts back what is
-/// still inside a static collider. Returns the corrections made.
+/// correction split by inverse mass) and loses its approaching normal velocity (fully inelastic,
+/// an impulse accumulated over the passes that never pulls), then Coulomb friction acts with the
+/// normal impulse that took; a last pass puts back what is still inside a static collider.
+/// Returns the corrections made.
 pub(crate) fn solve_resting(
     contacts: &mut [Contact],
     bodies: &mut [Body],
@@ -342,26 +345,35 @@ pub(crate) fn solve_resting(
     let mut count = 0;
     for pass in 0..iterations {
         for c in contacts.iter_mut() {
-            if !evaluate(c, bodies, statics, false, 0.0) || c.depth <= 0.0 {
+            let touching = evaluate(c, bodies, statics, false, 0.0) && c.depth > 0.0;
+            if !touching && c.resting_impulse <= 0.0 {
                 continue;
             }
             let (v, w) = relative(bodies, c);
             if w <= 0.0 {
                 continue;
             }
-            let shift = c.normal * (c.depth / w);
-            apply(bodies, c.a, shift, true);
-            apply(bodies, c.b, -shift, true);
-            let vn = v.dot(c.normal);
-            let jn = if vn < 0.0 { -vn / w } else { 0.0 };
+            if touching {
+                let shift = c.normal * (c.depth / w);
+                apply(bodies, c.a, shift, true);
+                apply(bodies, c.b, -shift, true);
+            }
+            // Projected Gauss-Seidel on the accumulated impulse: a later pass takes back what
+            // an earlier one gave where another contact has since stopped the approach. Two
+            // soft bodies touch through two contacts (each one's particles against the other's
+            // faces); each removing the whole approach once threw a particle off at 1-2 m/s
+            // every substep while it sat still.
+            let total = (c.resting_impulse - v.dot(c.normal) / w).max(0.0);
+            let jn = total - c.resting_impulse;
+            c.resting_impulse = total;
             apply(bodies, c.a, c.normal * jn, false);
             apply(bodies, c.b, c.normal * -jn, false);
-            if pass == 0 {
+            if pass == 0 && touching {
                 positional_friction(bodies, c, c.depth, w);
                 // The positional push acts like an impulse of depth / (h w) for friction's bound.
                 friction(bodies, c, c.material.friction * (jn + c.depth / (h * w)));
             }
-            count += 1;
+            count += u64::from(touching);
         }
     }
     // Static surfaces have the last word: a particle squeezed between one and something that

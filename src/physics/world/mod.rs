@@ -172,10 +172,11 @@ impl World {
         body.predict(Vec3::ZERO, 0.0, self.config.contact_margin);
         self.tree
             .move_object(body.proxy, body.centre, body.radius)?;
-        // Room for every particle as a candidate against one neighbour and for a few pairs, so
-        // the step's buffers do not grow (and a page's wasm memory with them) the first time
-        // bodies meet, seconds into play.
+        // Room for every particle as a candidate against one neighbour, for a contact per
+        // particle and for a few pairs, so the step's buffers do not grow (and a page's wasm
+        // memory with them) the first time bodies meet, seconds into play.
         grow_by(&mut self.candidate_particles, body.particle_count());
+        grow_by(&mut self.contacts, body.particle_count());
         grow_by(&mut self.candidates, 4);
         grow_by(&mut self.pairs, 4);
         grow_by(&mut self.found, 1);

@@ -26,6 +26,7 @@ fn push(
         vn0: 0.0,
         material: super::desc::Material::DEFAULT,
         impulse: 0.0,
+        resting_impulse: 0.0,
     };
     if evaluate(&mut c, bodies, statics, true, reach) {
         keep(out, bodies, statics, c);
@@ -78,6 +79,7 @@ pub(crate) fn body_vs_statics(
                         vn0: 0.0,
                         material: super::desc::Material::DEFAULT,
                         impulse: 0.0,
+                        resting_impulse: 0.0,
                     };
                     keep(out, bodies, statics, c);
                 }
