@@ -276,6 +276,63 @@ fn jelly_has_a_bright_rim_where_a_plain_sphere_has_none() {
     );
 }
 
+/// The flag's red pixels (away from its hem and the post's shadow) and how many of them are
+/// specks: darker than 0.6 of the flag's median, in a patch of such pixels that is small (under
+/// 2000 pixels, a few triangles) and does not reach the view's edge, so a triangle shadowed on
+/// its own counts and a fold's shading, which runs off the view, does not.
+fn flag_specks(image: &RgbaImage) -> (usize, usize) {
+    let (w, h) = image.dimensions();
+    let red = |x: u32, y: u32| {
+        let [r, g, b, _] = image.get_pixel(x, y).0.map(f32::from);
+        r > 1.6 * g && r > 1.4 * b && (40..420).contains(&x) && y < 218
+    };
+    let mut lumas: Vec<f32> = Vec::new();
+    for y in 0..h {
+        for x in 0..w {
+            if red(x, y) {
+                lumas.push(luma(image, x, y));
+            }
+        }
+    }
+    lumas.sort_by(f32::total_cmp);
+    let median = lumas[lumas.len() / 2];
+    let dark = |x: u32, y: u32| red(x, y) && luma(image, x, y) < 0.6 * median;
+    let mut seen = vec![false; (w * h) as usize];
+    let mut specks = 0;
+    let mut stack = Vec::new();
+    for y in 0..h {
+        for x in 0..w {
+            if seen[(y * w + x) as usize] || !dark(x, y) {
+                continue;
+            }
+            // Flood the patch of dark pixels this one starts.
+            let (mut size, mut edge) = (0, false);
+            seen[(y * w + x) as usize] = true;
+            stack.push((x, y));
+            while let Some((px, py)) = stack.pop() {
+                size += 1;
+                edge |= px == 0 || py == 0 || px + 1 == w;
+                let around = [
+                    (px.wrapping_sub(1), py),
+                    (px + 1, py),
+                    (px, py.wrapping_sub(1)),
+                    (px, py + 1),
+                ];
+                for (nx, ny) in around {
+                    if nx < w && ny < h && !seen[(ny * w + nx) as usize] && dark(nx, ny) {
+                        seen[(ny * w + nx) as usize] = true;
+                        stack.push((nx, ny));
+                    }
+                }
+            }
+            if !edge && size < 2000 {
+                specks += size;
+            }
+        }
+    }
+    (lumas.len(), specks)
+}
+
 /// The level with the orbit camera at `eye` looking at `target`, and the sun as its only light.
 fn level_view(eye: [f32; 3], target: [f32; 3]) -> SceneDesc {
     let mut level = load_scene("level").unwrap_or_else(|e| panic!("{e}"));
@@ -298,25 +355,14 @@ fn the_flag_has_no_dark_specks() {
         480,
         (480, 300),
     );
-    let mut red: Vec<f32> = Vec::new();
-    for (x, y, p) in image.enumerate_pixels() {
-        let [r, g, b, _] = p.0.map(f32::from);
-        // The flag's red, away from its hem and the post's shadow.
-        if r > 1.6 * g && r > 1.4 * b && (40..420).contains(&x) && y < 218 {
-            red.push(luma(&image, x, y));
-        }
-    }
-    red.sort_by(f32::total_cmp);
-    let median = red[red.len() / 2];
-    let specks = red.iter().filter(|&&l| l < 0.6 * median).count();
-    let share = specks as f32 / red.len() as f32;
-    println!(
-        "flag: {} pixels, median luma {median:.0}, {specks} dark ({share:.4})",
-        red.len()
-    );
-    assert!(red.len() > 40_000, "the flag fills the view");
+    let (red, specks) = flag_specks(&image);
+    let share = specks as f32 / red as f32;
+    println!("flag: {red} pixels, {specks} specks ({share:.4})");
+    assert!(red > 40_000, "the flag fills the view");
     // Measured: 0.0070 with the volume starting on the sheet, 0.0034 with the 6 cm offset (one
-    // triangle of a deeper fold stays dark).
+    // triangle of a deeper fold stays dark); 0.0014 once the resting contacts stopped throwing
+    // particles off, the flag bulging towards the camera (counting every dark pixel, its
+    // shaded top fold read as 0.0084).
     assert!(
         share < 0.005,
         "{specks} dark speck pixels on the flag ({share:.4})"
