@@ -2,17 +2,13 @@
 // natively (`wobble pile`) and as wasm in node, one row per simulated second, then asleep; part of
 // `cargo xtask bench`. Usage:
 //   node web/bench/pile.mjs --native target/release/wobble --out docs/pile.md
-import { readFileSync, writeFileSync } from 'node:fs';
+import { writeFileSync } from 'node:fs';
 import { execFileSync } from 'node:child_process';
 import os from 'node:os';
+import { arg, loadWasm } from './common.mjs';
 
-const arg = (name, fallback) => {
-  const i = process.argv.indexOf(`--${name}`);
-  return i > 0 ? process.argv[i + 1] : fallback;
-};
 const out = arg('out', 'docs/pile.md');
 const nativeBin = arg('native', 'target/release/wobble');
-const root = new URL('../../', import.meta.url);
 const STEPS_PER_SECOND = 60;
 const CASES = [{ cubes: 200, seconds: 10 }, { cubes: 1000, seconds: 2 }];
 
@@ -49,8 +45,7 @@ function wasm(w, { cubes, seconds }) {
   return rows;
 }
 
-const w = await import(new URL('pkg/wobble.js', root));
-w.initSync({ module: readFileSync(new URL('pkg/wobble_bg.wasm', root)) });
+const w = await loadWasm('pkg');
 // Untimed: lets node's optimising compiler take over before the first timed step.
 wasm(w, { cubes: 20, seconds: 1 });
 

@@ -1,26 +1,21 @@
 // `cargo xtask peers`: Wobble next to Bullet (ammo.js) in node and in headless Chromium, Wobble
 // natively too; writes docs/peers.md. Usage:
 //   node web/bench/run.mjs --native target/release/wobble --url http://127.0.0.1:PORT/ --out docs/peers.md [--sizes 32,64,128]
-import { readFileSync, writeFileSync } from 'node:fs';
+import { writeFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { execFileSync } from 'node:child_process';
 import os from 'node:os';
 import * as peers from './peers.mjs';
 import { openBrowser } from '../tests/browser.mjs';
+import { arg, loadWasm } from './common.mjs';
 
-const arg = (name, fallback) => {
-  const i = process.argv.indexOf(`--${name}`);
-  return i > 0 ? process.argv[i + 1] : fallback;
-};
 const sizes = arg('sizes', '32,64,128').split(',').map(Number);
 const out = arg('out', 'docs/peers.md');
 const url = arg('url');
 const nativeBin = arg('native');
 const log = (m) => console.log(`peers: ${m}`);
 
-const root = new URL('../../', import.meta.url);
-const wobble = await import(new URL('pkg/wobble.js', root));
-wobble.initSync({ module: readFileSync(new URL('pkg/wobble_bg.wasm', root)) });
+const wobble = await loadWasm('pkg');
 const Ammo = await createRequire(import.meta.url)('ammojs-typed/wasm')();
 
 log('node: converged references');

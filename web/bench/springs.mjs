@@ -1,27 +1,17 @@
 // Spring evaluations (XPBD projections) per second on the peer cloth under the game default,
 // native and in node's wasm with and without SIMD; part of `cargo xtask bench`. Usage:
 //   node web/bench/springs.mjs --native target/release/wobble --out docs/springs.md
-import { readFileSync, writeFileSync } from 'node:fs';
+import { writeFileSync } from 'node:fs';
 import { execFileSync } from 'node:child_process';
 import os from 'node:os';
+import { arg, loadWasm as load } from './common.mjs';
 
-const arg = (name, fallback) => {
-  const i = process.argv.indexOf(`--${name}`);
-  return i > 0 ? process.argv[i + 1] : fallback;
-};
 const out = arg('out', 'docs/springs.md');
 const nativeBin = arg('native', 'target/release/wobble');
-const root = new URL('../../', import.meta.url);
 const RUNS = 3;
 const CASES = [{ n: 64, frames: 180 }, { n: 256, frames: 20 }];
 const SETTING = { substeps: 8, iterations: 1, tethers: true };
 const median = (a) => [...a].sort((x, y) => x - y)[a.length >> 1];
-
-async function load(dir) {
-  const w = await import(new URL(`${dir}/wobble.js`, root));
-  w.initSync({ module: readFileSync(new URL(`${dir}/wobble_bg.wasm`, root)) });
-  return w;
-}
 
 function wasmCase(w, { n, frames }) {
   const ms = [];
