@@ -263,10 +263,11 @@ fn particles_vs_surface(
                 continue;
             }
         }
-        let tri = if still_on_face(dj, c.triangle, x, gap) {
+        let (still, last) = on_face(dj, c.triangle, x, gap);
+        let tri = if still {
             Some(c.triangle)
         } else {
-            match touch(dj, x, gap, slack) {
+            match touch(dj, x, gap, slack, last) {
                 Touch::Contact(tri) => Some(tri),
                 Touch::Clear(clearance) => {
                     c.clearance = clearance;
@@ -292,14 +293,17 @@ enum Touch {
 
 /// The triangle of deformable `d` that `x` touches: the nearest one within `gap`, or, when `x`
 /// is inside a soft body's closed surface (the skin was crossed), the nearest one at any
-/// distance. Otherwise how far beyond `gap` the nearest triangle is, up to `slack`.
-fn touch(d: &Deformable, x: Vec3, gap: f32, slack: f32) -> Touch {
+/// distance. Otherwise how far beyond `gap` the nearest triangle is, up to `slack`. `last` is
+/// the distance to the face `x` touched before (infinite for none): nothing farther can be
+/// the answer, so the search starts bounded by it (the same answer, a fraction of the boxes).
+fn touch(d: &Deformable, x: Vec3, gap: f32, slack: f32, last: f32) -> Touch {
     let (lo, hi) = d.tree.bounds();
     let pad = Vec3::splat(gap + slack);
     if x.cmplt(lo - pad).any() || x.cmpgt(hi + pad).any() {
         return Touch::Clear(slack);
     }
-    let found = d.tree.nearest(x, gap + slack);
+    // Widened past the nearest search's tie tolerance, so the last face and its ties stay in.
+    let found = d.tree.nearest(x, (gap + slack).min(last * (1.0 + 1e-3)));
     if let Some((d2, tri)) = found {
         if d2 <= gap * gap {
             return Touch::Contact(tri);
@@ -318,14 +322,16 @@ fn touch(d: &Deformable, x: Vec3, gap: f32, slack: f32) -> Touch {
 }
 
 /// Whether `x` still projects inside the face of `tri` (not onto its border), within `gap` of it
-/// on either side: then it is the face the search would find on a convex patch.
-fn still_on_face(d: &Deformable, tri: [u32; 3], x: Vec3, gap: f32) -> bool {
+/// on either side: then it is the face the search would find on a convex patch. Also the
+/// distance from `x` to that triangle (infinite for none).
+fn on_face(d: &Deformable, tri: [u32; 3], x: Vec3, gap: f32) -> (bool, f32) {
     if tri == NO_TRIANGLE {
-        return false;
+        return (false, f32::INFINITY);
     }
     let [a, b, c] = tri.map(|k| d.pred[k as usize]);
     let (q, w) = closest_on_triangle(x, a, b, c);
-    w.iter().all(|&w| w > 1e-3) && (x - q).length_squared() <= gap * gap
+    let d2 = (x - q).length_squared();
+    (w.iter().all(|&w| w > 1e-3) && d2 <= gap * gap, d2.sqrt())
 }
 
 /// Whether `x` is inside soft body `d`'s closed surface (a cloth has no inside).
