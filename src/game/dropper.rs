@@ -78,14 +78,10 @@ pub fn jelly_drops(
         .collect()
 }
 
-/// How far jelly number `k` is turned (up to about 26 degrees about a tilted axis).
-pub fn drop_turn(k: u32) -> Quat {
-    turn_share(k, 1.0)
-}
-
-/// `share` of [`drop_turn`]'s angle about the same axis; `libm`'s sine and cosine, so native and
-/// wasm builds place the cubes to the same bit (std's call the platform's).
-fn turn_share(k: u32, share: f32) -> Quat {
+/// How far jelly number `k` is turned: `share` of up to about 26 degrees about a tilted axis.
+/// `libm`'s sine and cosine, so native and wasm builds place the cubes to the same bit (std's
+/// call the platform's).
+pub fn drop_turn(k: u32, share: f32) -> Quat {
     let mut r = Jitter(k.wrapping_mul(40_503).wrapping_add(977));
     let axis = Vec3::new(r.next(), 1.0, r.next()).normalize_or(Vec3::Y);
     let half = 0.5 * share * 0.45 * r.next();
@@ -93,7 +89,7 @@ fn turn_share(k: u32, share: f32) -> Quat {
     Quat::from_xyzw(axis.x * s, axis.y * s, axis.z * s, libm::cosf(half))
 }
 
-/// Adds the jellies of [`jelly_drops`] to `world`, each turned by [`drop_turn`] about its centre,
+/// Adds the jellies of [`jelly_drops`] to `world`, each turned fully by [`drop_turn`] about its centre,
 /// and appends them to `out`. A drop whose skin would touch an earlier one's is turned less
 /// (half, a quarter, then not at all and on its grid point): bodies that start overlapping are
 /// pushed apart in their first step, which adds energy (14.8 J in the 200-cube pen).
@@ -111,9 +107,9 @@ pub fn drop_jellies(
     {
         let shifted = Vec3::from_array(desc.centre);
         let tries = [
-            (shifted, turn_share(k, 1.0)),
-            (shifted, turn_share(k, 0.5)),
-            (shifted, turn_share(k, 0.25)),
+            (shifted, drop_turn(k, 1.0)),
+            (shifted, drop_turn(k, 0.5)),
+            (shifted, drop_turn(k, 0.25)),
             (grid, Quat::IDENTITY),
         ];
         let clear = |&(c, q): &(Vec3, Quat)| {

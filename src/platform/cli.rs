@@ -184,6 +184,26 @@ impl<'a> Flags<'a> {
             .ok_or_else(|| format!("missing --{name}\n{USAGE}"))
     }
 
+    /// A whole number within `range` (`default` when absent); parsed signed, so `-1` gets the
+    /// range in its error rather than "not a valid number".
+    fn count(
+        &self,
+        name: &str,
+        default: u32,
+        range: std::ops::RangeInclusive<u32>,
+    ) -> Result<u32, String> {
+        let n: i64 = self.number(name)?.unwrap_or(i64::from(default));
+        match u32::try_from(n) {
+            Ok(n) if range.contains(&n) => Ok(n),
+            _ => Err(format!(
+                "{}: --{name} {n} must be within {}..={}",
+                self.command,
+                range.start(),
+                range.end()
+            )),
+        }
+    }
+
     fn number<T: std::str::FromStr>(&self, name: &str) -> Result<Option<T>, String> {
         self.get(name)
             .map(|v| {
@@ -315,17 +335,8 @@ fn hash(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
 
 fn peers(problem: Option<&str>, flags: &Result<Flags<'_>, String>) -> Result<(), String> {
     let flags = flags.as_ref().map_err(Clone::clone)?;
-    let runs: i64 = flags.number("runs")?.unwrap_or(3);
-    let frames: i64 = flags.number("frames")?.unwrap_or(180);
-    if !(1..=100).contains(&runs) {
-        return Err(format!("peers: --runs {runs} must be within 1..=100"));
-    }
-    if !(1..=100_000).contains(&frames) {
-        return Err(format!(
-            "peers: --frames {frames} must be within 1..=100000"
-        ));
-    }
-    let (runs, frames) = (runs as u32, frames as u32);
+    let runs = flags.count("runs", 3, 1..=100)?;
+    let frames = flags.count("frames", 180, 1..=100_000)?;
     let json = match problem {
         Some("cloth") => {
             let n = flags.number("n")?.ok_or("--n is required")?;
@@ -362,12 +373,8 @@ fn pile(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
 
 /// `wobble pile`'s cube count, duration and sample interval, checked.
 fn pile_args(flags: &Flags<'_>) -> Result<(u32, f32, f32), String> {
-    // Signed, so `--cubes -1` gets the range in its error.
-    let cubes: i64 = flags.number("cubes")?.unwrap_or(200);
+    let cubes = flags.count("cubes", 200, 1..=5000)?;
     let seconds: f32 = flags.number("seconds")?.unwrap_or(3.0);
-    if !(1..=5000).contains(&cubes) {
-        return Err(format!("pile: --cubes {cubes} must be within 1..=5000"));
-    }
     if !(seconds > 0.0 && seconds <= 600.0) {
         return Err(format!("pile: --seconds {seconds} must be in (0, 600]"));
     }
@@ -377,7 +384,7 @@ fn pile_args(flags: &Flags<'_>) -> Result<(u32, f32, f32), String> {
             "pile: --every {every} must be in (0, seconds] (seconds is {seconds})"
         ));
     }
-    Ok((cubes as u32, seconds, every))
+    Ok((cubes, seconds, every))
 }
 
 /// Steps of the determinism run when `--steps` is not given.

@@ -1,5 +1,6 @@
 // What the node bench scripts share: their command line and loading a wasm build.
 import { readFileSync } from 'node:fs';
+import os from 'node:os';
 
 /** The value after `--name` on the command line, or `fallback`. */
 export const arg = (name, fallback) => {
@@ -16,3 +17,12 @@ export async function loadWasm(dir) {
   w.initSync({ module: readFileSync(new URL(`${dir}/wobble_bg.wasm`, root)) });
   return w;
 }
+
+/** The opening lines of a generated page: its title, what wrote it, and the machine it ran on. */
+export const pageHead = (title, script) => [
+  `# ${title}`,
+  '',
+  `Written by \`cargo xtask bench\` (\`web/bench/${script}\`); do not edit by hand. One run on`,
+  `${os.cpus()[0]?.model ?? 'unknown CPU'} (${os.cpus().length} cores), node ${process.version}.`,
+  '',
+];

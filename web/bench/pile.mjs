@@ -4,8 +4,7 @@
 //   node web/bench/pile.mjs --native target/release/wobble --out docs/pile.md
 import { writeFileSync } from 'node:fs';
 import { execFileSync } from 'node:child_process';
-import os from 'node:os';
-import { arg, loadWasm } from './common.mjs';
+import { arg, loadWasm, pageHead } from './common.mjs';
 
 const out = arg('out', 'docs/pile.md');
 const nativeBin = arg('native', 'target/release/wobble');
@@ -62,11 +61,7 @@ for (const c of CASES) {
   console.log(`pile: ${c.cubes} cubes done`);
 }
 const lines = [
-  '# Piles of jelly: native and wasm',
-  '',
-  'Written by `cargo xtask bench` (`web/bench/pile.mjs`); do not edit by hand. One run on',
-  `${os.cpus()[0]?.model ?? 'unknown CPU'} (${os.cpus().length} cores), node ${process.version}.`,
-  '',
+  ...pageHead('Piles of jelly: native and wasm', 'pile.mjs'),
   "The game's jelly cubes (`cube_grid(3)` welded to 57 particles, 0.5 m, 1500 N/m, 2 cm skin) dropped",
   'in layers of 36 into a walled pen (5 m square for 200, 11.2 m for 1000) on flat ground, the game\'s',
   'default step (1/60 s in 8 substeps), from rest to the time shown: `wobble pile` natively, the page\'s',

@@ -3,8 +3,7 @@
 //   node web/bench/springs.mjs --native target/release/wobble --out docs/springs.md
 import { writeFileSync } from 'node:fs';
 import { execFileSync } from 'node:child_process';
-import os from 'node:os';
-import { arg, loadWasm as load } from './common.mjs';
+import { arg, loadWasm as load, pageHead } from './common.mjs';
 
 const out = arg('out', 'docs/springs.md');
 const nativeBin = arg('native', 'target/release/wobble');
@@ -48,11 +47,7 @@ for (const c of CASES) {
   }
 }
 const lines = [
-  '# Spring evaluations per second',
-  '',
-  'Written by `cargo xtask bench` (`web/bench/springs.mjs`); do not edit by hand. One run on',
-  `${os.cpus()[0]?.model ?? 'unknown CPU'} (${os.cpus().length} cores), node ${process.version}.`,
-  '',
+  ...pageHead('Spring evaluations per second', 'springs.mjs'),
   'The peer cloth (`docs/peers.md`: 2 m, 1 kg, two corner pins, k = 1e4 N/m) under the game default: XPBD,',
   '8 substeps of one symmetric sweep pair, tethers. An evaluation is one spring projection',
   `(springs x substeps x 2 sweeps per frame). Median of ${RUNS} runs after an untimed one; "same motion" compares the final`,
