@@ -25,7 +25,8 @@ const USAGE: &str = "usage:
       one native case of the Bullet side-by-side bench as JSON (`cargo xtask peers` runs them all)
   wobble pile [--cubes N] [--seconds S] [--every E] [--asleep]
       the game's jelly cubes dropped into a walled pen: contacts, cost and penetration every E s
-      (defaults 200 cubes, 3 s, 0.25 s; 200 cubes cost 20-45 ms per simulated step on 2 cores);
+      (defaults 200 cubes, 3 s, 0.25 s; a last row for a remainder shorter than E; 200 cubes
+      cost 20-45 ms per simulated step on 2 cores);
       --asleep then puts every cube to sleep and adds a row for E s of the sleeping pile
   wobble replay --input FILE.json [--scene NAME|FILE.json] [--steps N] [--trace OUT.csv]
       play recorded input in the game; prints the state hash (the page's wobble.replay(url)
@@ -184,20 +185,23 @@ impl<'a> Flags<'a> {
             .ok_or_else(|| format!("missing --{name}\n{USAGE}"))
     }
 
-    /// A whole number within `range` (`default` when absent); parsed signed, so `-1` gets the
-    /// range in its error rather than "not a valid number".
+    /// A whole number within `range` (`default` when absent); read as any number first, so
+    /// `-1`, `1.5` and `1e20` get the range in their error rather than "not a valid number".
     fn count(
         &self,
         name: &str,
         default: u32,
         range: std::ops::RangeInclusive<u32>,
     ) -> Result<u32, String> {
-        let n: i64 = self.number(name)?.unwrap_or(i64::from(default));
-        match u32::try_from(n) {
-            Ok(n) if range.contains(&n) => Ok(n),
-            _ => Err(format!(
-                "{}: --{name} {n} must be within {}..={}",
+        let n: f64 = self.number(name)?.unwrap_or(f64::from(default));
+        let whole =
+            n.fract() == 0.0 && (f64::from(*range.start())..=f64::from(*range.end())).contains(&n);
+        match whole {
+            true => Ok(n as u32),
+            false => Err(format!(
+                "{}: --{name} {} must be a whole number within {}..={}",
                 self.command,
+                self.get(name).unwrap_or("?"),
                 range.start(),
                 range.end()
             )),
@@ -371,12 +375,17 @@ fn pile(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
     super::pile_native::run(cubes, seconds, every, flags.switch("asleep"))
 }
 
+/// `wobble pile`'s step, seconds.
+const STEP: f32 = 1.0 / 60.0;
+
 /// `wobble pile`'s cube count, duration and sample interval, checked.
 fn pile_args(flags: &Flags<'_>) -> Result<(u32, f32, f32), String> {
     let cubes = flags.count("cubes", 200, 1..=5000)?;
     let seconds: f32 = flags.number("seconds")?.unwrap_or(3.0);
-    if !(seconds > 0.0 && seconds <= 600.0) {
-        return Err(format!("pile: --seconds {seconds} must be in (0, 600]"));
+    if !(STEP..=600.0).contains(&seconds) {
+        return Err(format!(
+            "pile: --seconds {seconds} must be in [1/60, 600] (at least one 1/60 s step)"
+        ));
     }
     let every = flags.number("every")?.unwrap_or(seconds.min(0.25));
     if !(every > 0.0 && every <= seconds) {
@@ -469,11 +478,16 @@ mod tests {
         for (args, message) in [
             (
                 &["--cubes", "-1"][..],
-                "pile: --cubes -1 must be within 1..=5000",
+                "pile: --cubes -1 must be a whole number within 1..=5000",
             ),
             (
-                &["--cubes", "99999999999"][..],
-                "pile: --cubes 99999999999 must be within",
+                &["--cubes", "99999999999999999999"][..],
+                "pile: --cubes 99999999999999999999 must be a whole number within",
+            ),
+            (&["--cubes", "1.5"][..], "pile: --cubes 1.5 must be a whole"),
+            (
+                &["--seconds", "0.008"][..],
+                "pile: --seconds 0.008 must be in [1/60, 600]",
             ),
             (
                 &["--cubes", "lots"][..],
@@ -489,7 +503,7 @@ mod tests {
         }
         let args = strings(&["--runs", "0"]);
         let err = peers(Some("heap"), &Flags::parse("peers", &args)).expect_err("rejected");
-        assert_eq!(err, "peers: --runs 0 must be within 1..=100");
+        assert_eq!(err, "peers: --runs 0 must be a whole number within 1..=100");
     }
 
     #[test]

@@ -42,11 +42,14 @@ fn table(
         let p = pen.penetration();
         worst_wall = worst_wall.max(p.wall_depth);
         worst_ground = worst_ground.max(p.below_ground);
-        if s % per == 0 {
+        // A row every `per` steps, and one for a shorter remainder at the end.
+        let since = s % per;
+        if since == 0 || s == steps {
+            let n = if since == 0 { per } else { since };
             row(
                 &pen,
                 &format!("{:.2}", s as f32 * dt),
-                elapsed / f64::from(per),
+                elapsed / f64::from(n),
                 out,
             )?;
             elapsed = 0.0;
