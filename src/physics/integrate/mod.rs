@@ -442,6 +442,49 @@ impl Stepper {
     }
 }
 
+/// The world's XPBD substep in phases, so that contacts between bodies are solved between the
+/// sweeps (one substep; the stepper's own `substeps` is 1 in a world).
+impl Stepper {
+    /// Whether this stepper solves XPBD (then the world drives the phases below).
+    pub(crate) fn is_xpbd(&self) -> bool {
+        self.config.integrator == Integrator::Xpbd
+    }
+
+    /// Packs the springs if needed and predicts the substep.
+    pub(crate) fn xpbd_begin(&mut self, mesh: &mut SpringMesh) {
+        let h = self.config.substep_dt();
+        self.cg_iterations_used = 0;
+        if self.pack_stale {
+            xpbd::pack(mesh, &mut self.scratch, h);
+            self.pack_stale = false;
+        }
+        xpbd::begin(mesh, &self.config, &mut self.scratch, h);
+    }
+
+    /// One sweep over the springs.
+    pub(crate) fn xpbd_sweep(&mut self, forward: bool) {
+        xpbd::sweep(&mut self.scratch, forward);
+    }
+
+    /// The solve's current positions into `mesh`'s positions, for contacts to read and move.
+    pub(crate) fn xpbd_positions_out(&self, mesh: &mut SpringMesh) {
+        xpbd::positions_out(&self.scratch.xd, &mut mesh.particles.pos);
+    }
+
+    /// Takes back the positions contacts moved (a shift, not a velocity).
+    pub(crate) fn xpbd_positions_in(&mut self, mesh: &SpringMesh) {
+        xpbd::positions_in(&mut self.scratch.xd, &mesh.particles.pos);
+    }
+
+    /// Ends the substep: positions, velocities, speed limits.
+    pub(crate) fn xpbd_finish(&mut self, mesh: &mut SpringMesh) {
+        let h = self.config.substep_dt();
+        xpbd::finish(mesh, &mut self.scratch, h);
+        let clamp = mesh.kinds.iter().any(|k| k.tolerance.is_some());
+        finish_substep(mesh, &self.config, clamp);
+    }
+}
+
 /// Explicit integrators apply a particle's spring damping as a force: with inverse mass `w` and
 /// damping coefficients summing to `B` over its springs, the velocity along a mode shrinks by
 /// `1 - h w B` per substep, which overshoots and grows once `h w B > 2` (a light centre particle

@@ -206,6 +206,17 @@ fn packed(mesh: &SpringMesh, consts: &[Option<(f32, f32, bool)>], i: usize) -> P
 /// the force law's `b (v_rel . x)` term, inside the solve, so it cannot pump energy.
 /// Zero-stiffness kinds are inactive. One-sided kinds move only B.
 pub(super) fn substep(mesh: &mut SpringMesh, config: &StepConfig, s: &mut Scratch, h: f32) {
+    begin(mesh, config, s, h);
+    for _ in 0..config.xpbd_iterations {
+        sweep(s, true);
+        sweep(s, false);
+    }
+    finish(mesh, s, h);
+}
+
+/// The substep's prediction into `xd` (and the self-collision pairs it will touch); the
+/// multipliers start from zero.
+pub(super) fn begin(mesh: &mut SpringMesh, config: &StepConfig, s: &mut Scratch, h: f32) {
     let p = &mut mesh.particles;
     let (g, c) = (config.environment.gravity, config.environment.air_drag);
     // Predict into `xd`: per particle its position and its displacement over the substep
@@ -237,14 +248,28 @@ pub(super) fn substep(mesh: &mut SpringMesh, config: &StepConfig, s: &mut Scratc
     }
     p.force.fill(Vec3::ZERO);
     s.lambda4.fill(f32x4::ZERO);
-    for _ in 0..config.xpbd_iterations {
-        for (batch, lambda) in s.batches.iter().zip(s.lambda4.iter_mut()) {
+}
+
+/// One Gauss-Seidel sweep over every batch, forward or backward (a symmetric iteration is one of
+/// each).
+pub(super) fn sweep(s: &mut Scratch, forward: bool) {
+    let xd = &mut s.xd;
+    let pairs = s.batches.iter().zip(s.lambda4.iter_mut());
+    if forward {
+        for (batch, lambda) in pairs {
             project4(batch, lambda, xd);
         }
-        for (batch, lambda) in s.batches.iter().zip(s.lambda4.iter_mut()).rev() {
+    } else {
+        for (batch, lambda) in pairs.rev() {
             project4(batch, lambda, xd);
         }
     }
+}
+
+/// Self-collision and tethers, then the positions and the velocities from the displacements.
+pub(super) fn finish(mesh: &mut SpringMesh, s: &mut Scratch, h: f32) {
+    let p = &mut mesh.particles;
+    let xd = &mut s.xd;
     if let Some(sc) = &mesh.self_collision {
         // A heap is a stack: one pass leaves layers pressed into each other (49 pairs closer
         // than half the thickness in the 30x200 heap of `cargo xtask peers`), two leave 1.
@@ -270,6 +295,21 @@ pub(super) fn substep(mesh: &mut SpringMesh, config: &StepConfig, s: &mut Scratc
         }
     }
     s.pairs.moved(moved.sqrt());
+}
+
+/// Hands the solve's current positions to `pos` (read by contacts inside the solve).
+pub(super) fn positions_out(xd: &[[Vec3A; 2]], pos: &mut [Vec3]) {
+    for (x, &[xa, _]) in pos.iter_mut().zip(xd) {
+        *x = xa.into();
+    }
+}
+
+/// Takes back what contacts moved in `pos` as a shift of position only: like the resting
+/// contacts' push, it is not a velocity.
+pub(super) fn positions_in(xd: &mut [[Vec3A; 2]], pos: &[Vec3]) {
+    for (xd, &x) in xd.iter_mut().zip(pos) {
+        xd[0] = x.into();
+    }
 }
 
 /// Projects four springs that share no particle, one per lane: the same update as [`project`].

@@ -37,6 +37,8 @@ pub(crate) struct Contact {
     pub impulse: f32,
     /// Normal impulse accumulated by the resting solver's passes (never below zero).
     pub resting_impulse: f32,
+    /// How far the pushes inside the spring solve separated it in this substep (metres).
+    pub pushed: f32,
 }
 
 /// Position and radius of side `a` (for the capsule, its lower end: its feet against a surface).
@@ -330,17 +332,43 @@ pub(crate) fn solve_colliding(
     count
 }
 
-/// Stage 6: every contact still overlapping after integration is pushed apart (positional
-/// correction split by inverse mass) and loses its approaching normal velocity (fully inelastic,
-/// an impulse accumulated over the passes that never pulls), then Coulomb friction acts with the
-/// normal impulse that took; a last pass puts back what is still inside a static collider.
-/// Returns the corrections made.
+/// Inside the spring solve (between its sweeps): pushes apart whatever overlaps, positions only,
+/// split by inverse mass, so springs and contacts settle together instead of the resting
+/// contacts undoing, after the solve, what the springs let in.
+pub(crate) fn push_apart(
+    contacts: &mut [Contact],
+    bodies: &mut [Body],
+    statics: &[StaticCollider],
+) {
+    for c in contacts.iter_mut() {
+        if !evaluate(c, bodies, statics, false, 0.0) || c.depth <= 0.0 {
+            continue;
+        }
+        let w = inv_mass(bodies, c.a) + inv_mass(bodies, c.b);
+        if w <= 0.0 {
+            continue;
+        }
+        let shift = c.normal * (c.depth / w);
+        apply(bodies, c.a, shift, true);
+        apply(bodies, c.b, -shift, true);
+        c.pushed += c.depth;
+    }
+}
+
+/// Stage 6: every contact still overlapping after integration loses its approaching normal
+/// velocity (fully inelastic, an impulse accumulated over the passes that never pulls), then
+/// Coulomb friction acts with the normal impulse that took; a last pass puts back what is still
+/// inside a static collider. With `shift_out` (no push inside the spring solve) overlaps are also
+/// pushed apart here; after the solve, that push stored spring energy the next solve released
+/// (a landing stack of five gained 0.23 %), so with XPBD what is left waits for the next
+/// substep's solve. Returns the corrections made.
 pub(crate) fn solve_resting(
     contacts: &mut [Contact],
     bodies: &mut [Body],
     statics: &[StaticCollider],
     iterations: u32,
     h: f32,
+    shift_out: bool,
 ) -> u64 {
     let mut count = 0;
     for pass in 0..iterations {
@@ -353,7 +381,7 @@ pub(crate) fn solve_resting(
             if w <= 0.0 {
                 continue;
             }
-            if touching {
+            if touching && shift_out {
                 let shift = c.normal * (c.depth / w);
                 apply(bodies, c.a, shift, true);
                 apply(bodies, c.b, -shift, true);
@@ -368,10 +396,12 @@ pub(crate) fn solve_resting(
             c.resting_impulse = total;
             apply(bodies, c.a, c.normal * jn, false);
             apply(bodies, c.b, c.normal * -jn, false);
-            if pass == 0 && touching {
-                positional_friction(bodies, c, c.depth, w);
+            if pass == 0 && (touching || c.pushed > 0.0) {
+                // Pushes inside the spring solve count towards the normal correction too.
+                let depth = c.depth.max(0.0) + c.pushed;
+                positional_friction(bodies, c, depth, w);
                 // The positional push acts like an impulse of depth / (h w) for friction's bound.
-                friction(bodies, c, c.material.friction * (jn + c.depth / (h * w)));
+                friction(bodies, c, c.material.friction * (jn + depth / (h * w)));
             }
             count += u64::from(touching);
         }

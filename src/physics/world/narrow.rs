@@ -27,6 +27,7 @@ fn push(
         material: super::desc::Material::DEFAULT,
         impulse: 0.0,
         resting_impulse: 0.0,
+        pushed: 0.0,
     };
     if evaluate(&mut c, bodies, statics, true, reach) {
         keep(out, bodies, statics, c);
@@ -80,6 +81,7 @@ pub(crate) fn body_vs_statics(
                         material: super::desc::Material::DEFAULT,
                         impulse: 0.0,
                         resting_impulse: 0.0,
+                        pushed: 0.0,
                     };
                     keep(out, bodies, statics, c);
                 }

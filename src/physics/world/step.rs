@@ -1,12 +1,13 @@
 //! [`World::step`] and its stages.
 
 use super::body::{Body, Deformable, Shape};
-use super::contact::{solve_colliding, solve_resting, Side};
+use super::contact::{push_apart, solve_colliding, solve_resting, Side};
 use super::desc::{DeformableKind, StepStats, WorldError};
 use super::sweep::{sweep_features, sweep_particles};
 use super::{ball, narrow, BodyHandle, Divergence, World};
 use crate::physics::integrate::check_state;
-use crate::physics::{PhysicsError, StepConfig};
+use crate::physics::integrate::Stepper;
+use crate::physics::{PhysicsError, SpringMesh, StepConfig};
 use glam::Vec3;
 
 impl World {
@@ -25,9 +26,11 @@ impl World {
     ///    Coulomb friction.
     /// 5. **Integrate**: soft bodies and cloth with the configured integrator (one substep), balls
     ///    ballistically in sub-moves against the static colliders, the capsule along its velocity.
-    /// 6. **Resting contacts**: whatever still overlaps is pushed apart (positional correction)
-    ///    with a fully inelastic impulse and Coulomb friction; static contacts get a last pass,
-    ///    so a particle squeezed against one by the capsule or a heap stays outside it.
+    ///    With XPBD every contact is pushed apart (positions only) between the forward and the
+    ///    backward spring sweep, so the springs answer the push within the same solve.
+    /// 6. **Resting contacts**: whatever still approaches loses that speed (fully inelastic) with
+    ///    Coulomb friction; without XPBD overlaps are pushed apart here too. Static contacts get
+    ///    a last push, so a particle squeezed against one by the capsule or a heap stays outside.
     /// 7. **Sweep** (also between 5 and 6): each particle's motion over the substep, start to
     ///    end, is swept against the static colliders (planes included); one that entered a
     ///    surface goes back to the entry point on the side it came from and loses its speed into
@@ -70,12 +73,12 @@ impl World {
             }
             self.find_contacts(h, (substeps - k) as f32 * h)?; // 3
             self.resolve_colliding(); // 4
-            self.integrate(h)?; // 5
+            let pushed = self.integrate(h)?; // 5
 
             // 7 before 6 as well: resting contacts push out of the nearest surface, which for a
             // particle past a thin wall's middle is the far one.
             self.sweep(h);
-            self.resolve_resting(h); // 6
+            self.resolve_resting(h, !pushed); // 6
             self.sweep(h); // 7
         }
         self.check_divergence();
@@ -109,14 +112,15 @@ impl World {
         );
     }
 
-    /// Stage 6.
-    fn resolve_resting(&mut self, h: f32) {
+    /// Stage 6; `shift_out` when no contact was pushed apart inside the spring solve.
+    fn resolve_resting(&mut self, h: f32, shift_out: bool) {
         self.stats.resting += solve_resting(
             &mut self.contacts,
             &mut self.bodies,
             &self.statics,
             self.config.resting_iterations,
             h,
+            shift_out,
         );
     }
 
@@ -286,17 +290,24 @@ impl World {
         }
     }
 
-    /// Stage 5 for every awake body.
-    fn integrate(&mut self, h: f32) -> Result<(), WorldError> {
+    /// Stage 5 for every awake body; whether the contacts were pushed apart inside the spring
+    /// solve (there are XPBD bodies).
+    fn integrate(&mut self, h: f32) -> Result<bool, WorldError> {
         let config = self.stepper_config(h);
         let gravity = self.config.step.environment.gravity;
+        let mut split = false;
         for &i in &self.awake {
             let b = &mut self.bodies[i as usize];
             match &mut b.shape {
                 Shape::Deformable(d) => {
                     prepare(d, &config, self.steps)
                         .map_err(|error| WorldError::Body { index: i, error })?;
-                    d.stepper.advance(&mut d.mesh);
+                    if d.stepper.is_xpbd() {
+                        d.stepper.xpbd_begin(&mut d.mesh);
+                        split = true;
+                    } else {
+                        d.stepper.advance(&mut d.mesh);
+                    }
                     self.stats.particles_integrated += d.mesh.particles.len() as u64;
                 }
                 Shape::Ball(s) => {
@@ -313,7 +324,34 @@ impl World {
                 Shape::Capsule(c) => c.pos = c.pred,
             }
         }
-        Ok(())
+        if split {
+            self.solve_xpbd_with_contacts();
+        }
+        Ok(split)
+    }
+
+    /// The XPBD bodies' spring sweeps with the contacts pushed apart between each forward sweep
+    /// and the backward one that follows, then the end of their substep.
+    fn solve_xpbd_with_contacts(&mut self) {
+        for _ in 0..self.config.step.xpbd_iterations {
+            self.each_xpbd(|s, _| s.xpbd_sweep(true));
+            self.each_xpbd(|s, m| s.xpbd_positions_out(m));
+            push_apart(&mut self.contacts, &mut self.bodies, &self.statics);
+            self.each_xpbd(|s, m| s.xpbd_positions_in(m));
+            self.each_xpbd(|s, _| s.xpbd_sweep(false));
+        }
+        self.each_xpbd(|s, m| s.xpbd_finish(m));
+    }
+
+    /// Calls `f` with the stepper and mesh of every awake XPBD deformable.
+    fn each_xpbd(&mut self, mut f: impl FnMut(&mut Stepper, &mut SpringMesh)) {
+        for &i in &self.awake {
+            if let Shape::Deformable(d) = &mut self.bodies[i as usize].shape {
+                if d.stepper.is_xpbd() {
+                    f(&mut d.stepper, &mut d.mesh);
+                }
+            }
+        }
     }
 
     /// Puts back every awake deformable whose step diverged; remembers the state of the others.
