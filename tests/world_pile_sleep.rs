@@ -75,10 +75,12 @@ fn a_two_layer_heap_sleeps_and_a_dropped_ball_wakes_only_its_neighbourhood() {
         woken.len()
     );
     assert!(touched >= 1, "the ball woke none of the cubes it hit");
-    // Those it hits push their neighbours, which wake; the rest of the heap sleeps on.
-    assert!(farthest <= 2.25, "a cube {farthest} m from the ball woke");
+    // Those it hits push their neighbours, which wake; the rest of the heap sleeps on. Measured
+    // 7 cubes, 1.21 m away at most; 21 (1.6 m) while waking read the particles' mean velocity,
+    // which a cube wobbling in place (or just woken) has, instead of its sustained motion.
+    assert!(farthest <= 1.6, "a cube {farthest} m from the ball woke");
     assert!(
-        woken.len() * 3 <= cubes as usize,
+        woken.len() * 6 <= cubes as usize,
         "{} cubes woke",
         woken.len()
     );

@@ -105,6 +105,19 @@ pub(crate) struct Body {
     /// `sleep_speed * sleep_time` of them for `sleep_time` sleeps, so vibration in place (a heap's
     /// millimetre jitter) does not keep it awake while a slow slide does.
     pub anchor: Vec<Vec3>,
+    /// In this step's sleep update: it moved out of its calm window.
+    pub restless: bool,
+    /// In this step's sleep update: it touches a restless body, so it may not fall asleep yet.
+    pub held: bool,
+    /// Seconds since a moving neighbour woke it (infinite: not woken that way).
+    pub since_woken: f32,
+    /// [`Self::centroid`] at the end of the last step, and how fast it moved over that step: the
+    /// body's motion as a whole, which its particles' velocities are not (a particle held
+    /// between two contacts can report metres per second while it stays in place).
+    pub last_centroid: Vec3,
+    pub centroid_velocity: Vec3,
+    /// [`Self::centroid`] when the calm window opened.
+    pub anchor_centroid: Vec3,
 }
 
 impl Body {
@@ -158,17 +171,10 @@ impl Body {
         }
     }
 
-    /// Velocity of the body as a whole (its particles' mean velocity), for waking sleepers:
-    /// vibration in place averages out, a push, a slide or a throw does not.
-    pub fn bulk_velocity(&self) -> Vec3 {
-        match &self.shape {
-            Shape::Deformable(d) => {
-                let v = &d.mesh.particles.vel;
-                v.iter().copied().sum::<Vec3>() / v.len().max(1) as f32
-            }
-            Shape::Ball(b) => b.vel,
-            Shape::Capsule(c) => c.vel,
-        }
+    /// Mean of the particles' positions (a ball's or capsule's centre).
+    pub fn centroid(&self) -> Vec3 {
+        let x = positions(&self.shape);
+        x.iter().copied().sum::<Vec3>() / x.len().max(1) as f32
     }
 
     /// Opens a calm window at the current positions (`calm` becomes the smallest positive
@@ -176,7 +182,18 @@ impl Body {
     pub fn open_calm_window(&mut self) {
         self.anchor.clear();
         self.anchor.extend_from_slice(positions(&self.shape));
+        self.anchor_centroid = self.centroid();
         self.calm = f32::MIN_POSITIVE;
+    }
+
+    /// How fast the body moves as a whole, over its calm window once one step of it has passed
+    /// (`dt`: the step), so a jelly wobbling in place counts as still, else over the last step.
+    pub fn sustained_velocity(&self, dt: f32) -> Vec3 {
+        if self.calm >= 0.5 * dt {
+            (self.last_centroid - self.anchor_centroid) / self.calm
+        } else {
+            self.centroid_velocity
+        }
     }
 
     /// Whether every particle is still within `radius` of where the calm window opened.

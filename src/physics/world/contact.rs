@@ -23,6 +23,18 @@ pub(crate) enum Side {
     Triangle(u32, [u32; 3], [f32; 3]),
 }
 
+impl Side {
+    /// The body of a side (none for a static collider).
+    pub(crate) fn body(self) -> Option<u32> {
+        match self {
+            Side::Static(_) => None,
+            Side::Particle(b, _) | Side::Ball(b) | Side::Capsule(b) | Side::Triangle(b, ..) => {
+                Some(b)
+            }
+        }
+    }
+}
+
 /// A contact between two sides.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Contact {

@@ -168,8 +168,15 @@ impl World {
             asleep: false,
             calm: 0.0,
             anchor: Vec::new(),
+            restless: false,
+            held: false,
+            since_woken: f32::INFINITY,
+            last_centroid: Vec3::ZERO,
+            centroid_velocity: Vec3::ZERO,
+            anchor_centroid: Vec3::ZERO,
         };
         body.predict(Vec3::ZERO, 0.0, self.config.contact_margin);
+        body.last_centroid = body.centroid();
         self.tree
             .move_object(body.proxy, body.centre, body.radius)?;
         // Room for every particle as a candidate against one neighbour, for a contact per

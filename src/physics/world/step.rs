@@ -165,8 +165,6 @@ impl World {
             );
             self.found.clear();
             self.tree.query_sphere(centre, radius, &mut self.found);
-            // Found once per body, and only when a sleeper is near.
-            let mut bulk: Option<Vec3> = None;
             for f in 0..self.found.len() {
                 let j = self.found[f];
                 let other = &self.bodies[j as usize];
@@ -178,19 +176,24 @@ impl World {
                     continue;
                 }
                 if other.asleep {
-                    // Only something moving wakes a sleeper; a calm neighbour leans on it.
+                    // Only something moving wakes a sleeper; a calm neighbour leans on it, and
+                    // so does one wobbling in place (measured over its calm window).
                     let towards = (other.centre - centre).normalize_or_zero();
-                    let v = *bulk.get_or_insert_with(|| self.bodies[i as usize].bulk_velocity());
+                    let dt = h * self.config.step.substeps as f32;
+                    let v = self.bodies[i as usize].sustained_velocity(dt);
                     let approach = v.dot(towards);
                     // The player's capsule wakes what it touches: a sleeper cannot carry it.
                     let player = matches!(self.bodies[i as usize].shape, Shape::Capsule(_));
-                    if approach <= wake && !player {
+                    // Just woken, a body moves while it settles against its sleeping
+                    // neighbours' overlaps; that is not a push to pass on.
+                    let settling = self.bodies[i as usize].since_woken < WAKE_GRACE;
+                    if (approach <= wake || settling) && !player {
                         self.pairs.push((i.min(j), i.max(j)));
                         continue;
                     }
                     let env = self.config.step.environment;
                     let b = &mut self.bodies[j as usize];
-                    (b.asleep, b.calm) = (false, 0.0);
+                    (b.asleep, b.calm, b.since_woken) = (false, 0.0, 0.0);
                     b.predict(env.gravity, h, self.config.contact_margin);
                     self.tree.move_object(b.proxy, b.centre, b.radius)?;
                     self.awake.push(j);
@@ -387,18 +390,45 @@ impl World {
         // particles are rather than how fast they vibrate.
         let radius = self.config.sleep_speed * sleep_time;
         for b in &mut self.bodies {
+            b.since_woken += dt;
+            if !b.asleep {
+                let c = b.centroid();
+                b.centroid_velocity = (c - b.last_centroid) / dt;
+                b.last_centroid = c;
+            }
+            let sleeps = !(b.asleep || matches!(b.shape, Shape::Capsule(_)));
+            b.restless = sleeps && !(b.calm > 0.0 && b.within_anchor(radius));
+            b.held = false;
+        }
+        // A body touching one that still moves stays awake with it: asleep it would be an
+        // immovable wall to its neighbour's slow push, and when something woke it later, what
+        // had piled against it meanwhile slumped and woke the heap (the 200-cube pen, 9-12 s).
+        for c in &self.contacts {
+            let (Some(a), Some(b)) = (c.a.body(), c.b.body()) else {
+                continue;
+            };
+            if a != b {
+                let (ra, rb) = (
+                    self.bodies[a as usize].restless,
+                    self.bodies[b as usize].restless,
+                );
+                self.bodies[a as usize].held |= rb;
+                self.bodies[b as usize].held |= ra;
+            }
+        }
+        for b in &mut self.bodies {
             if b.asleep || matches!(b.shape, Shape::Capsule(_)) {
                 continue;
             }
-            if b.calm > 0.0 && b.within_anchor(radius) {
-                b.calm += dt;
-                if b.calm >= sleep_time {
-                    b.asleep = true;
-                    b.freeze();
-                }
-            } else {
+            if b.restless {
                 // Counted from the end of this step.
                 b.open_calm_window();
+                continue;
+            }
+            b.calm += dt;
+            if b.calm >= sleep_time && !b.held {
+                b.asleep = true;
+                b.freeze();
             }
         }
     }
@@ -409,6 +439,9 @@ impl World {
 /// throw wakes them. Measured on the 200-cube pen: at 2x, sleepers woke one another in
 /// cascades and 82 of 200 were awake at 10 s; at 5x the heap sleeps by 20 s.
 const WAKE_FACTOR: f32 = 5.0;
+
+/// Seconds after a neighbour woke it during which a body wakes no sleeper.
+const WAKE_GRACE: f32 = 0.25;
 
 /// A deformable pair met in this step and where its candidate particles are.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
