@@ -251,13 +251,6 @@ fn drop_on_slab(thickness: f32, turn: Quat, offset: f32) -> Drop {
     d
 }
 
-/// How deep a slab's edge may end inside a cube whose edge landed along it (45 deg tilt, on the
-/// slab's edge). Known miss: the edge probes catch a static edge crossing a face, but not one
-/// pressing into the crease between two faces as the cube topples off it; measured up to 4.2 cm
-/// (1 cm slab 2.5 cm, 4 cm slab 3.3 cm, 10 cm slab 4.2 cm), beyond the 2 cm skin. Holding it
-/// needs edge-edge contacts.
-const PARALLEL_EDGE_DENT: f32 = 0.05;
-
 #[test]
 fn a_tilted_cube_dropped_from_ten_metres_is_never_impaled_by_a_thin_slab() {
     let tilts = [
@@ -280,13 +273,67 @@ fn a_tilted_cube_dropped_from_ten_metres_is_never_impaled_by_a_thin_slab() {
                      {:.1} J",
                     d.edge_inside, d.in_slab, d.energy_rise, d.e0
                 );
-                // Within the 2 cm skin: the edge may dent the surface, never run through it;
-                // but a cube edge landing along the slab's edge dents deeper (a known miss).
-                let parallel = name == "45 deg" && offset > 0.0;
-                let dent = if parallel { PARALLEL_EDGE_DENT } else { SKIN };
-                if d.edge_inside > dent || d.in_slab > 0 || d.energy_rise > ENERGY_ROUNDING * d.e0 {
+                // Within the 2 cm skin: the edge may dent the surface, never run through it.
+                if d.edge_inside > SKIN || d.in_slab > 0 || d.energy_rise > ENERGY_ROUNDING * d.e0 {
                     failures.push((thickness, name, offset));
                 }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "failed: {failures:?}");
+}
+
+/// A 0.5 m cube dropped from 30 m onto the top edge of a 3 m high blade (a zero-thickness sheet
+/// and a 1 cm wall), face first, edge along the blade, edge across it and turned 30/30 deg: the
+/// blade's edge never ends a step deeper inside the body than its skin, and energy never rises.
+/// (A README-only trial once found the blade 1.1-6 cm inside the cube at rest in every case.)
+#[test]
+fn a_cube_dropped_onto_a_blade_is_dented_no_deeper_than_its_skin() {
+    let turns = [
+        ("face first", Quat::IDENTITY),
+        ("edge along", Quat::from_rotation_z(45f32.to_radians())),
+        ("edge across", Quat::from_rotation_x(45f32.to_radians())),
+        (
+            "30/30 deg",
+            Quat::from_rotation_x(30f32.to_radians()) * Quat::from_rotation_z(30f32.to_radians()),
+        ),
+    ];
+    let mut failures = Vec::new();
+    for thickness in [0.0f32, 0.01] {
+        let blade: Vec<Vec3> = if thickness == 0.0 {
+            (0..=300)
+                .map(|k| Vec3::new(0.0, 3.0, -1.5 + 0.01 * k as f32))
+                .collect()
+        } else {
+            box_edge_points(
+                Vec3::new(0.5 * thickness, 1.5, 0.0),
+                Vec3::new(0.5 * thickness, 1.5, 1.5),
+            )
+        };
+        for (name, turn) in turns {
+            let mut world = world_with_ground(WorldConfig::default(), Material::DEFAULT);
+            world.add_trimesh(&wall(thickness)).expect("blade");
+            let start = Vec3::new(0.5 * thickness + 0.02, 33.0, 0.1);
+            let cube = jelly(&mut world, 0.5, start, turn, Vec3::ZERO);
+            let e0 = energy(&world, &[cube]);
+            let (mut dent, mut rise) = (0.0f32, f64::MIN);
+            for _ in 0..300 {
+                world.step(1.0 / 60.0).expect("step");
+                let pos = &world.mesh(cube).expect("mesh").particles.pos;
+                let tris = world.triangles(cube).expect("triangles");
+                for &x in &blade {
+                    if winding(pos, tris, x) > 0.5 {
+                        dent = dent.max(depth_inside(pos, tris, x));
+                    }
+                }
+                rise = rise.max(energy(&world, &[cube]) - e0);
+            }
+            println!(
+                "blade {thickness} m, {name}: edge at most {dent:.4} m inside the body, energy rise \
+                 {rise:.4} J of {e0:.1} J"
+            );
+            if dent > SKIN || rise > ENERGY_ROUNDING * e0 {
+                failures.push((thickness, name, dent));
             }
         }
     }

@@ -231,7 +231,8 @@ struct Pierce {
 /// from in front of it to behind it, pushes that face back out a skin's thickness, and the face
 /// loses its speed towards the point. Found by the body's own motion, not by the nearest face
 /// at the end: once an edge is deep inside a body, the nearest face may be on the far side and
-/// would pull the body over it. Returns the faces pushed back.
+/// would pull the body over it. A point that crossed no face but is found inside, within a few
+/// skins of the nearest face, pushes that face back onto itself. Returns the faces pushed back.
 pub(crate) fn sweep_features(
     bodies: &mut [Body],
     awake: &[u32],
@@ -273,7 +274,7 @@ pub(crate) fn sweep_features(
                     if x.cmplt(lo).any() || x.cmpgt(hi).any() {
                         return;
                     }
-                    if let Some(p) = pierce(d, x, pad) {
+                    if let Some(p) = pierce(d, x, pad).or_else(|| resting_inside(d, x, pad)) {
                         push_face_back(d, &p);
                         pushed += 1;
                     }
@@ -326,6 +327,57 @@ fn pierce(d: &Deformable, x: Vec3, pad: f32) -> Option<Pierce> {
         });
     best
 }
+
+/// A static point that is inside the body and within [`HOLD_DEPTH`] skins of its nearest face,
+/// behind it: that face, to be pushed back onto the point. A point that crossed no face in this
+/// substep gets here when the body slid or turned over it: a slab's edge pressing into the
+/// crease between two faces was behind one face's plane (beyond that face's border) before the
+/// face came over it. `pad` widens the tree's boxes (fitted to the predictions) to the positions.
+fn resting_inside(d: &Deformable, x: Vec3, pad: f32) -> Option<Pierce> {
+    let pos = &d.mesh.particles.pos;
+    let reach = HOLD_DEPTH * d.thickness;
+    let mut best: Option<(f32, Pierce)> = None;
+    let r = Vec3::splat(reach + pad);
+    d.tree.for_each_in_box(x - r, x + r, |tri| {
+        let [a, b, c] = tri.map(|k| pos[k as usize]);
+        let (q, w) = closest_on_triangle(x, a, b, c);
+        let d2 = (q - x).length_squared();
+        if d2 > reach * reach || best.as_ref().is_some_and(|(b2, _)| *b2 <= d2) {
+            return;
+        }
+        let normal = triangle_normal(a, b, c);
+        let p = Pierce {
+            t: 0.0,
+            tri,
+            w,
+            normal,
+            behind: normal.dot(x - a),
+            ahead: 0.0,
+        };
+        best = Some((d2, p));
+    });
+    let (_, p) = best?;
+    (p.behind < 0.0 && winding_number(pos, &d.triangles, x) > 0.5).then_some(p)
+}
+
+/// The generalized winding number of a closed surface around `x` (1 inside, 0 outside, also for
+/// a dented or non-convex surface), from the triangles' solid angles (Van Oosterom and
+/// Strackee 1983).
+fn winding_number(pos: &[Vec3], triangles: &[[u32; 3]], x: Vec3) -> f32 {
+    let mut sum = 0.0f32;
+    for t in triangles {
+        let [a, b, c] = t.map(|k| pos[k as usize] - x);
+        let (la, lb, lc) = (a.length(), b.length(), c.length());
+        let det = a.dot(b.cross(c));
+        let div = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+        sum += 2.0 * det.atan2(div);
+    }
+    sum / (4.0 * std::f32::consts::PI)
+}
+
+/// How many skins deep inside a soft body a static point may be and still push the nearest
+/// face back onto itself; deeper, the nearest face may be the far one.
+const HOLD_DEPTH: f32 = 3.0;
 
 /// Moves the pierced face back along its normal until the point is as far in front as it was at
 /// the start of the substep (at most a skin's thickness), split over its particles by weight and
