@@ -344,6 +344,14 @@ pub(crate) fn solve_colliding(
     count
 }
 
+/// Moves the two sides apart along the normal by the contact's depth, split by inverse mass
+/// (`w` their sum; a static side does not move).
+fn push_out(bodies: &mut [Body], c: &Contact, w: f32) {
+    let shift = c.normal * (c.depth / w);
+    apply(bodies, c.a, shift, true);
+    apply(bodies, c.b, -shift, true);
+}
+
 /// Inside the spring solve (between its sweeps): pushes apart whatever overlaps, positions only,
 /// split by inverse mass, so springs and contacts settle together instead of the resting
 /// contacts undoing, after the solve, what the springs let in.
@@ -360,9 +368,7 @@ pub(crate) fn push_apart(
         if w <= 0.0 {
             continue;
         }
-        let shift = c.normal * (c.depth / w);
-        apply(bodies, c.a, shift, true);
-        apply(bodies, c.b, -shift, true);
+        push_out(bodies, c, w);
         c.pushed += c.depth;
     }
 }
@@ -394,9 +400,7 @@ pub(crate) fn solve_resting(
                 continue;
             }
             if touching && shift_out {
-                let shift = c.normal * (c.depth / w);
-                apply(bodies, c.a, shift, true);
-                apply(bodies, c.b, -shift, true);
+                push_out(bodies, c, w);
             }
             // Projected Gauss-Seidel on the accumulated impulse: a later pass takes back what
             // an earlier one gave where another contact has since stopped the approach. Two
@@ -433,7 +437,7 @@ pub(crate) fn solve_resting(
         if w <= 0.0 {
             continue;
         }
-        apply(bodies, c.a, c.normal * (c.depth / w), true);
+        push_out(bodies, c, w);
         let vn = v.dot(c.normal);
         if vn < 0.0 {
             apply(bodies, c.a, c.normal * (-vn / w), false);

@@ -336,11 +336,15 @@ impl World {
     /// The XPBD bodies' spring sweeps with the contacts pushed apart between each forward sweep
     /// and the backward one that follows, then the end of their substep.
     fn solve_xpbd_with_contacts(&mut self) {
+        // With no contacts the hand-over copies would move nothing (a lone cloth).
+        let contacts = !self.contacts.is_empty();
         for _ in 0..self.config.step.xpbd_iterations {
             self.each_xpbd(|s, _| s.xpbd_sweep(true));
-            self.each_xpbd(|s, m| s.xpbd_positions_out(m));
-            push_apart(&mut self.contacts, &mut self.bodies, &self.statics);
-            self.each_xpbd(|s, m| s.xpbd_positions_in(m));
+            if contacts {
+                self.each_xpbd(|s, m| s.xpbd_positions_out(m));
+                push_apart(&mut self.contacts, &mut self.bodies, &self.statics);
+                self.each_xpbd(|s, m| s.xpbd_positions_in(m));
+            }
             self.each_xpbd(|s, _| s.xpbd_sweep(false));
         }
         self.each_xpbd(|s, m| s.xpbd_finish(m));
