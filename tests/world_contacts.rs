@@ -245,9 +245,25 @@ fn plane_and_config_reject_nonsense() {
             },
             "sleep_speed",
         ),
+        (
+            WorldConfig {
+                sleep_speed: -1.0,
+                ..WorldConfig::default()
+            },
+            "sleep_speed",
+        ),
+        (
+            WorldConfig {
+                sleep_time: Some(f32::NAN),
+                ..WorldConfig::default()
+            },
+            "sleep_time",
+        ),
     ] {
         let err = World::new(config).expect_err("refused").to_string();
         assert!(err.contains(field), "{err}");
+        // Zero, negative and NaN get the same rule, not "finite and >= 0" for some of them.
+        assert!(err.contains("finite and > 0 while sleeping is on"), "{err}");
     }
     let off = WorldConfig {
         sleep_speed: 0.0,

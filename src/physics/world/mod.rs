@@ -504,26 +504,25 @@ fn validate(config: &WorldConfig) -> Result<(), WorldError> {
             what: "collision and resting iterations must be >= 1",
         });
     }
+    // Zero would mean "never calm": a sleep that silently never happens. None says it plainly.
+    if let Some(t) = config.sleep_time {
+        for (name, v) in [("sleep_time", t), ("sleep_speed", config.sleep_speed)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(WorldError::invalid(
+                    name,
+                    v,
+                    "finite and > 0 while sleeping is on (sleep_time None turns it off)",
+                ));
+            }
+        }
+    }
     for (name, v) in [
         ("resting_speed", config.resting_speed),
         ("contact_margin", config.contact_margin),
         ("sleep_speed", config.sleep_speed),
-        ("sleep_time", config.sleep_time.unwrap_or(0.0)),
     ] {
         if !(v.is_finite() && v >= 0.0) {
             return Err(WorldError::invalid(name, v, "finite and >= 0"));
-        }
-    }
-    // Zero would mean "never calm": a sleep that silently never happens. None says it plainly.
-    if let Some(t) = config.sleep_time {
-        for (name, v) in [("sleep_time", t), ("sleep_speed", config.sleep_speed)] {
-            if v <= 0.0 {
-                return Err(WorldError::invalid(
-                    name,
-                    v,
-                    "> 0 while sleeping is on (sleep_time None turns it off)",
-                ));
-            }
         }
     }
     Ok(())
