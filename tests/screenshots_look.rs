@@ -286,6 +286,9 @@ fn flag_specks(image: &RgbaImage) -> (usize, usize) {
         let [r, g, b, _] = image.get_pixel(x, y).0.map(f32::from);
         r > 1.6 * g && r > 1.4 * b && (40..420).contains(&x) && y < 218
     };
+    // A patch reaching the measured window's border goes on outside it: a fold's shadow, not a
+    // speck (one cut by x = 40 read as a 1913-pixel speck).
+    let border = |x: u32, y: u32| x == 40 || x == 419 || y == 217;
     let mut lumas: Vec<f32> = Vec::new();
     for y in 0..h {
         for x in 0..w {
@@ -311,7 +314,7 @@ fn flag_specks(image: &RgbaImage) -> (usize, usize) {
             stack.push((x, y));
             while let Some((px, py)) = stack.pop() {
                 size += 1;
-                edge |= px == 0 || py == 0 || px + 1 == w;
+                edge |= px == 0 || py == 0 || px + 1 == w || border(px, py);
                 let around = [
                     (px.wrapping_sub(1), py),
                     (px + 1, py),

@@ -304,11 +304,15 @@ pub(super) fn positions_out(xd: &[[Vec3A; 2]], pos: &mut [Vec3]) {
     }
 }
 
-/// Takes back what contacts moved in `pos` as a shift of position only: like the resting
-/// contacts' push, it is not a velocity.
+/// Takes back what contacts moved in `pos` as part of the substep's displacement, so the
+/// velocities are the motion. Kept out of them, a particle resting on another body kept the
+/// approach the push had stopped (1.4 m/s while it sat still in a heap), and every substep
+/// found it colliding again.
 pub(super) fn positions_in(xd: &mut [[Vec3A; 2]], pos: &[Vec3]) {
     for (xd, &x) in xd.iter_mut().zip(pos) {
-        xd[0] = x.into();
+        let x = Vec3A::from(x);
+        xd[1] += x - xd[0];
+        xd[0] = x;
     }
 }
 

@@ -352,13 +352,14 @@ fn push_out(bodies: &mut [Body], c: &Contact, w: f32) {
     apply(bodies, c.b, -shift, true);
 }
 
-/// Inside the spring solve (between its sweeps): pushes apart whatever overlaps, positions only,
-/// split by inverse mass, so springs and contacts settle together instead of the resting
+/// Inside the spring solve (between its sweeps): pushes apart whatever overlaps, split by
+/// inverse mass (the solve counts the push in the substep's motion), so springs and contacts settle together instead of the resting
 /// contacts undoing, after the solve, what the springs let in.
 pub(crate) fn push_apart(
     contacts: &mut [Contact],
     bodies: &mut [Body],
     statics: &[StaticCollider],
+    h: f32,
 ) {
     for c in contacts.iter_mut() {
         if !evaluate(c, bodies, statics, false, 0.0) || c.depth <= 0.0 {
@@ -369,6 +370,16 @@ pub(crate) fn push_apart(
             continue;
         }
         push_out(bodies, c, w);
+        // The push is the other side's motion: the kinematic capsule feels it as an impulse
+        // (standing on a jelly, walking into one), like the resting impulses.
+        let impulse = c.normal * (c.depth / (w * h));
+        for (side, sign) in [(c.a, 1.0), (c.b, -1.0)] {
+            if let Side::Capsule(k) = side {
+                if let Shape::Capsule(cap) = &mut bodies[k as usize].shape {
+                    cap.received += impulse * sign;
+                }
+            }
+        }
         c.pushed += c.depth;
     }
 }
@@ -392,7 +403,9 @@ pub(crate) fn solve_resting(
     for pass in 0..iterations {
         for c in contacts.iter_mut() {
             let touching = evaluate(c, bodies, statics, false, 0.0) && c.depth > 0.0;
-            if !touching && c.resting_impulse <= 0.0 {
+            // One the solve pushed clear touched in this substep all the same: skipped, it lost
+            // its friction, and a cube on a cube on a 20 degree slope crept 17 cm in 9 s.
+            if !touching && c.resting_impulse <= 0.0 && c.pushed <= 0.0 {
                 continue;
             }
             let (v, w) = relative(bodies, c);
@@ -422,6 +435,22 @@ pub(crate) fn solve_resting(
             count += u64::from(touching);
         }
     }
+    // The push inside the spring solve is part of the substep's motion, so it leaves its
+    // distance over h as separating speed (1 mm is 0.5 m/s): what was pushed leaves at no more
+    // than its restitution of the start-of-substep approach (Mueller et al. 2020).
+    for c in contacts.iter_mut().filter(|c| c.pushed > 0.0) {
+        let (v, w) = relative(bodies, c);
+        if w <= 0.0 {
+            continue;
+        }
+        let allowed = (-c.material.restitution * c.vn0).max(0.0);
+        let vn = v.dot(c.normal);
+        if vn > allowed {
+            let jn = (allowed - vn) / w;
+            apply(bodies, c.a, c.normal * jn, false);
+            apply(bodies, c.b, c.normal * -jn, false);
+        }
+    }
     // Static surfaces have the last word: a particle squeezed between one and something that
     // cannot yield (the kinematic capsule, a heap above it) ends on the static's side, and the
     // other contact stays open for the next substep. Solved in order, the capsule's push came
@@ -431,6 +460,14 @@ pub(crate) fn solve_resting(
         .filter(|c| matches!(c.b, Side::Static(_)))
     {
         if !evaluate(c, bodies, statics, false, 0.0) || c.depth <= 0.0 {
+            continue;
+        }
+        // After a solve that pushed, only a centre behind the surface is put back; a shallower
+        // overlap waits for the next solve. Lifting every particle the springs had let sink by
+        // a fraction of a millimetre shook what rests above it: a cube on a cube on a 20 degree
+        // slope crept 18 cm in 9 s (0.5 cm without), and a heap never stopped sliding.
+        let radius = point_of(bodies, c.a, false).map_or(0.0, |(_, r)| r);
+        if !shift_out && c.depth <= radius {
             continue;
         }
         let (v, w) = relative(bodies, c);

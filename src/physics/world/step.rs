@@ -26,11 +26,14 @@ impl World {
     ///    Coulomb friction.
     /// 5. **Integrate**: soft bodies and cloth with the configured integrator (one substep), balls
     ///    ballistically in sub-moves against the static colliders, the capsule along its velocity.
-    ///    With XPBD every contact is pushed apart (positions only) between the forward and the
-    ///    backward spring sweep, so the springs answer the push within the same solve.
+    ///    With XPBD every contact is pushed apart between the forward and the backward spring
+    ///    sweep, so the springs answer the push within the same solve; the push is part of the
+    ///    substep's motion, so velocities are the motion.
     /// 6. **Resting contacts**: whatever still approaches loses that speed (fully inelastic) with
-    ///    Coulomb friction; without XPBD overlaps are pushed apart here too. Static contacts get
-    ///    a last push, so a particle squeezed against one by the capsule or a heap stays outside.
+    ///    Coulomb friction, and what the solve pushed apart leaves no faster than its restitution
+    ///    allows; without XPBD overlaps are pushed apart here too. Static contacts get a last
+    ///    push (with XPBD only for a particle centre behind the surface), so a particle squeezed
+    ///    against one by the capsule or a heap stays outside.
     /// 7. **Sweep** (also between 5 and 6): each particle's motion over the substep, start to
     ///    end, is swept against the static colliders (planes included); one that entered a
     ///    surface goes back to the entry point on the side it came from and loses its speed into
@@ -328,21 +331,21 @@ impl World {
             }
         }
         if split {
-            self.solve_xpbd_with_contacts();
+            self.solve_xpbd_with_contacts(h);
         }
         Ok(split)
     }
 
     /// The XPBD bodies' spring sweeps with the contacts pushed apart between each forward sweep
     /// and the backward one that follows, then the end of their substep.
-    fn solve_xpbd_with_contacts(&mut self) {
+    fn solve_xpbd_with_contacts(&mut self, h: f32) {
         // With no contacts the hand-over copies would move nothing (a lone cloth).
         let contacts = !self.contacts.is_empty();
         for _ in 0..self.config.step.xpbd_iterations {
             self.each_xpbd(|s, _| s.xpbd_sweep(true));
             if contacts {
                 self.each_xpbd(|s, m| s.xpbd_positions_out(m));
-                push_apart(&mut self.contacts, &mut self.bodies, &self.statics);
+                push_apart(&mut self.contacts, &mut self.bodies, &self.statics, h);
                 self.each_xpbd(|s, m| s.xpbd_positions_in(m));
             }
             self.each_xpbd(|s, _| s.xpbd_sweep(false));
