@@ -33,6 +33,9 @@ pub const MAX_LENGTH: f32 = 1_000.0;
 pub const MIN_LENGTH: f32 = 0.001;
 /// Every initial speed, m/s.
 pub const MAX_SPEED: f32 = 1_000.0;
+/// Every light's intensity (sun, point lights, ambient), at least 0: a negative one subtracted
+/// light and drew black holes; the built-in scenes use 0.4-2.6.
+pub const MAX_INTENSITY: f32 = 1_000.0;
 
 /// Particles and springs a body or a scene builds.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

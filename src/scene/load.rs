@@ -396,6 +396,12 @@ impl Validator<'_> {
         }
     }
 
+    /// A light's intensity: finite and within 0..=[`limits::MAX_INTENSITY`].
+    fn intensity(&self, field: &str, value: f32) -> Result<(), SceneError> {
+        self.finite(field, &[value])?;
+        self.within(field, value, 0.0..=limits::MAX_INTENSITY)
+    }
+
     fn finite(&self, field: &str, values: &[f32]) -> Result<(), SceneError> {
         match values.iter().all(|v| v.is_finite()) {
             true => Ok(()),
@@ -606,7 +612,7 @@ impl Validator<'_> {
         self.characters()?;
         self.nonzero_direction("sun.direction", &s.sun.direction)?;
         self.colour("sun.color", &s.sun.color)?;
-        self.finite("sun.intensity", &[s.sun.intensity])?;
+        self.intensity("sun.intensity", s.sun.intensity)?;
         self.at_most(
             "point_lights",
             s.point_lights.len(),
@@ -616,12 +622,12 @@ impl Validator<'_> {
         for (i, l) in s.point_lights.iter().enumerate() {
             self.position(&format!("point_lights[{i}].position"), &l.position)?;
             self.colour(&format!("point_lights[{i}].color"), &l.color)?;
-            self.finite(&format!("point_lights[{i}].intensity"), &[l.intensity])?;
+            self.intensity(&format!("point_lights[{i}].intensity"), l.intensity)?;
             self.length(&format!("point_lights[{i}].range"), l.range)?;
         }
         self.colour("ambient.sky", &s.ambient.sky)?;
         self.colour("ambient.ground", &s.ambient.ground)?;
-        self.finite("ambient.intensity", &[s.ambient.intensity])?;
+        self.intensity("ambient.intensity", s.ambient.intensity)?;
         if let Some(sky) = &s.sky {
             self.colour("sky.zenith", &sky.zenith)?;
             self.colour("sky.horizon", &sky.horizon)?;
@@ -1031,6 +1037,25 @@ mod tests {
             j["point_lights"] = serde_json::Value::Array(vec![light; 65]);
         });
         assert!(err.contains("`point_lights` has 65 lights"), "{err}");
+        for (name, edit) in [
+            (
+                "sun.intensity",
+                (|j: &mut serde_json::Value| j["sun"]["intensity"] = (-1.0).into())
+                    as fn(&mut serde_json::Value),
+            ),
+            ("ambient.intensity", |j| {
+                j["ambient"]["intensity"] = 1e6.into()
+            }),
+            ("point_lights[0].intensity", |j| {
+                j["point_lights"] = serde_json::json!([{"position": [0, 3, 0], "color": [1, 1, 1], "intensity": -0.5, "range": 5}]);
+            }),
+        ] {
+            let err = edited("basic", edit);
+            assert!(
+                err.contains(name) && err.contains("must be within 0..=1000"),
+                "{err}"
+            );
+        }
         let mut big = builtin_scene_text("basic")
             .expect("basic")
             .as_bytes()
