@@ -17,7 +17,8 @@ const USAGE: &str = "usage:
       the integrator accuracy lab: CSV, SVG plots and report.md into DIR
   wobble hash [--steps N] [--scene NAME|FILE.json]
       the physics determinism hash (the page's wobble.physicsHash(N) must print the same);
-      with --scene, the game's state hash after N steps (wobble.sceneHash(NAME, N))
+      with --scene, the game's state hash after N steps (wobble.sceneHash(NAME, N));
+      N in 0..=36000, default 300
   wobble render-bench [--scenes a,b] [--frames N] [--size WxH] [--steps N] [--msaa 4|1] [--out FILE.md]
       GPU ms per pass and wall ms per frame of each scene, shadow volumes and shadow maps
   wobble peers cloth --n N --k K --substeps S --iterations I --tethers 0|1 [--runs R] [--frames F]
@@ -330,6 +331,12 @@ fn replay(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
 fn hash(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
     let flags = flags.as_ref().map_err(Clone::clone)?;
     let steps: u32 = flags.number("steps")?.unwrap_or(DEFAULT_HASH_STEPS);
+    if steps > MAX_HASH_STEPS {
+        // As the page's hash calls: 36 000 steps of the level take minutes; 4e9 took days.
+        return Err(format!(
+            "hash: --steps must be in 0..={MAX_HASH_STEPS}, got {steps}"
+        ));
+    }
     match flags.get("scene") {
         Some(scene) => println!("{}", crate::app::scene_hash(scene, steps)?),
         None => println!("{:016x}", crate::physics::reference_hash_run(steps)),
@@ -399,6 +406,9 @@ fn pile_args(flags: &Flags<'_>) -> Result<(u32, f32, f32), String> {
 /// Steps of the determinism run when `--steps` is not given.
 pub const DEFAULT_HASH_STEPS: u32 = 300;
 
+/// Most steps a hash runs (the page's `physicsHash` and `sceneHash` have the same cap).
+pub const MAX_HASH_STEPS: u32 = 36_000;
+
 fn read_png(path: &str) -> Result<image::RgbaImage, String> {
     image::open(Path::new(path))
         .map(|i| i.to_rgba8())
@@ -457,6 +467,16 @@ fn compare(flags: &Result<Flags<'_>, String>) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn hash_steps_are_capped_like_the_pages() {
+        let args = strings(&["--steps", "36001"]);
+        let err = hash(&Flags::parse("hash", &args)).expect_err("refused");
+        assert_eq!(err, "hash: --steps must be in 0..=36000, got 36001");
+        let args = strings(&["--steps", "4000000000", "--scene", "level"]);
+        let err = hash(&Flags::parse("hash", &args)).expect_err("refused");
+        assert!(err.contains("0..=36000"), "{err}");
+    }
 
     #[test]
     fn size_must_be_positive_and_bounded() {
