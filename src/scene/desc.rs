@@ -138,11 +138,13 @@ pub struct DropperDesc {
     /// Half width of the area, metres (at least 0.5).
     pub half_width: f32,
     /// Cubes per drop (1..=200).
+    #[serde(deserialize_with = "super::whole::one")]
     pub count: u32,
     /// Most dropped cubes the scene accepts in all (1..=2000); a drop past it adds none.
+    #[serde(deserialize_with = "super::whole::one")]
     pub max_cubes: u32,
     /// Cubes dropped when the scene starts (0..=max_cubes).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::whole::one")]
     pub initial: u32,
 }
 
@@ -238,9 +240,10 @@ pub struct ClothSheetDesc {
     /// Distance between neighbouring particles, metres.
     pub spacing: f32,
     /// Particles along u and v (2..=128).
+    #[serde(deserialize_with = "super::whole::pair")]
     pub resolution: [u32; 2],
     /// Pinned particles as (column, row).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::whole::pairs")]
     pub pinned: Vec<[u32; 2]>,
     /// Tether every particle to its two nearest pins at its rest distance, so the sheet hangs
     /// without stretching at any resolution (default false: the scene cloth's springs are soft and
@@ -376,6 +379,7 @@ pub struct GroundDesc {
 )]
 pub struct TerrainDesc {
     /// Height samples along each side (2..=257).
+    #[serde(deserialize_with = "super::whole::one")]
     pub resolution: u32,
     /// The bumps; the terrain is flat at y = 0 away from them.
     #[serde(default)]

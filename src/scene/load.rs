@@ -958,6 +958,32 @@ mod tests {
     }
 
     #[test]
+    fn whole_numbers_may_be_written_with_a_zero_fraction() {
+        let level = builtin_scene_text("level").expect("level");
+        let mut json: serde_json::Value = serde_json::from_str(level).expect("json");
+        json["cloths"][0]["resolution"] = serde_json::json!([25.0, 17.0]);
+        json["cloths"][0]["pinned"] = serde_json::json!([[0.0, 0], [24, 0.0]]);
+        json["ground"]["terrain"]["resolution"] = serde_json::json!(97.0);
+        let scene = parse_scene("floats.json", &json.to_string()).expect("25.0 is 25");
+        assert_eq!(scene.cloths[0].resolution, [25, 17]);
+        assert_eq!(scene.cloths[0].pinned, vec![[0, 0], [24, 0]]);
+        let err = edited("level", |j| {
+            j["cloths"][0]["resolution"] = serde_json::json!([2.5, 3])
+        });
+        assert!(
+            err.contains("`cloths[0].resolution[0]`: invalid value: floating point `2.5`, expected a whole number (0 or more)"),
+            "{err}"
+        );
+        let err = edited("level", |j| {
+            j["ground"]["terrain"]["resolution"] = serde_json::json!(1e10)
+        });
+        assert!(
+            err.contains("`ground.terrain.resolution`") && err.contains("whole number"),
+            "{err}"
+        );
+    }
+
+    #[test]
     fn jellies_that_start_inside_each_other_are_refused() {
         let err = edited("jelly", |j| {
             j["jellies"][1]["centre"] = j["jellies"][0]["centre"].clone()

@@ -10,6 +10,7 @@ mod models;
 mod play;
 pub mod shapes;
 mod terrain;
+mod whole;
 
 pub use builtin::BUILTIN_SCENES;
 pub use desc::{
