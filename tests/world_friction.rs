@@ -1,42 +1,17 @@
 //! Friction and velocities where soft bodies rest on each other: static friction holds a cube on
-//! a cube on a slope gentler than its friction angle, and the particles of a resting stack move
-//! as fast as their stored velocities say.
+//! a cube on a slope gentler than its friction angle, and the particles of a heap move as fast
+//! as their stored velocities say.
 
 mod common;
 
+use common::world::{centroid, game_jelly};
 use glam::{Quat, Vec3};
 use wobble::bench::pile::{inner_half_for, pen_config, Pen};
-use wobble::game::add_jelly;
 use wobble::physics::world::{BodyHandle, Material, PlaneDesc, World, WorldConfig};
-use wobble::scene::{JellyDesc, JellyShape, NormalMode};
 
 /// A game jelly cube of side `size` at `centre`, turned by `turn`.
 fn jelly(world: &mut World, size: f32, centre: Vec3, turn: Quat) -> BodyHandle {
-    let desc = JellyDesc {
-        shape: Some(JellyShape::Cube),
-        mesh: None,
-        node: None,
-        open: false,
-        centre: centre.to_array(),
-        size,
-        color: [0.5; 3],
-        normals: NormalMode::Face,
-        crease_degrees: 60.0,
-        stiffness: 1500.0,
-        velocity: [0.0; 3],
-    };
-    let h = add_jelly(world, &desc).expect("jelly").handle;
-    let mut mesh = world.mesh(h).expect("mesh").clone();
-    for p in &mut mesh.particles.pos {
-        *p = centre + turn * (*p - centre);
-    }
-    *world.mesh_mut(h).expect("mesh") = mesh;
-    h
-}
-
-fn centroid(world: &World, h: BodyHandle) -> Vec3 {
-    let p = &world.mesh(h).expect("mesh").particles.pos;
-    p.iter().copied().sum::<Vec3>() / p.len() as f32
+    game_jelly(world, size, centre, turn, Vec3::ZERO, 1500.0)
 }
 
 /// Two game cubes stacked on a 15 and a 20 degree plane (their friction, 0.6, holds to 31

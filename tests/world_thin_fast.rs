@@ -4,11 +4,11 @@
 
 mod common;
 
-use common::world::world_with_ground;
+use common::world::{game_jelly, world_with_ground};
 use glam::{Quat, Vec3};
-use wobble::game::{add_jelly, box_collider};
+use wobble::game::box_collider;
 use wobble::physics::world::{BodyHandle, Material, TriMeshDesc, World, WorldConfig};
-use wobble::scene::{BoxDesc, JellyDesc, JellyShape, NormalMode};
+use wobble::scene::BoxDesc;
 
 /// The game jelly's contact skin (metres).
 const SKIN: f32 = 0.02;
@@ -30,26 +30,7 @@ fn jelly_of_stiffness(
     velocity: Vec3,
     stiffness: f32,
 ) -> BodyHandle {
-    let desc = JellyDesc {
-        shape: Some(JellyShape::Cube),
-        mesh: None,
-        node: None,
-        open: false,
-        centre: centre.to_array(),
-        size,
-        color: [0.5; 3],
-        normals: NormalMode::Face,
-        crease_degrees: 60.0,
-        stiffness,
-        velocity: velocity.to_array(),
-    };
-    let h = add_jelly(world, &desc).expect("jelly").handle;
-    let mut mesh = world.mesh(h).expect("mesh").clone();
-    for p in &mut mesh.particles.pos {
-        *p = centre + turn * (*p - centre);
-    }
-    *world.mesh_mut(h).expect("mesh") = mesh;
-    h
+    game_jelly(world, size, centre, turn, velocity, stiffness)
 }
 
 /// Total energy of the bodies (kinetic, springs and gravity's potential), joules.

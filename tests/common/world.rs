@@ -1,6 +1,6 @@
 //! Helpers shared by the `world_*` behaviour tests.
 
-use glam::Vec3;
+use glam::{Quat, Vec3};
 use wobble::physics::world::closest_on_triangle;
 use wobble::physics::world::{BodyHandle, DeformableDesc, Material, PlaneDesc, World, WorldConfig};
 use wobble::physics::{build_soft_body, SoftBodyDesc, SpringKindParams};
@@ -15,6 +15,38 @@ pub fn cube_mesh(size: f32, n: u32, centre: Vec3) -> (Vec<Vec3>, Vec<u32>) {
         .map(|&p| p * (0.5 * size) + centre)
         .collect();
     (pos, shape.indices)
+}
+
+/// The game's jelly cube (`add_jelly`) of side `size` at `centre`, turned by `turn` about it,
+/// moving at `velocity`, with springs of `stiffness` N/m.
+pub fn game_jelly(
+    world: &mut World,
+    size: f32,
+    centre: Vec3,
+    turn: Quat,
+    velocity: Vec3,
+    stiffness: f32,
+) -> BodyHandle {
+    let desc = wobble::scene::JellyDesc {
+        shape: Some(wobble::scene::JellyShape::Cube),
+        mesh: None,
+        node: None,
+        open: false,
+        centre: centre.to_array(),
+        size,
+        color: [0.5; 3],
+        normals: wobble::scene::NormalMode::Face,
+        crease_degrees: 60.0,
+        stiffness,
+        velocity: velocity.to_array(),
+    };
+    let h = wobble::game::add_jelly(world, &desc).expect("jelly").handle;
+    let mut mesh = world.mesh(h).expect("mesh").clone();
+    for p in &mut mesh.particles.pos {
+        *p = centre + turn * (*p - centre);
+    }
+    *world.mesh_mut(h).expect("mesh") = mesh;
+    h
 }
 
 /// A stiff soft cube ready to add to a world.
