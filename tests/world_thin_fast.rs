@@ -18,19 +18,7 @@ const ENERGY_ROUNDING: f64 = 1e-5;
 
 /// A game jelly cube of side `size` at `centre`, turned by `turn`, moving at `velocity`.
 fn jelly(world: &mut World, size: f32, centre: Vec3, turn: Quat, velocity: Vec3) -> BodyHandle {
-    jelly_of_stiffness(world, size, centre, turn, velocity, 1500.0)
-}
-
-/// [`jelly`] with another spring stiffness (N/m).
-fn jelly_of_stiffness(
-    world: &mut World,
-    size: f32,
-    centre: Vec3,
-    turn: Quat,
-    velocity: Vec3,
-    stiffness: f32,
-) -> BodyHandle {
-    game_jelly(world, size, centre, turn, velocity, stiffness)
+    game_jelly(world, size, centre, turn, velocity, 1500.0)
 }
 
 /// Total energy of the bodies (kinetic, springs and gravity's potential), joules.
@@ -375,7 +363,7 @@ fn landing_stacks_never_gain_energy_at_the_default_step() {
             let cubes: Vec<_> = (0..n)
                 .map(|k| {
                     let centre = Vec3::new(0.0, 0.28 + 0.55 * k as f32, 0.0);
-                    jelly_of_stiffness(
+                    game_jelly(
                         &mut world,
                         0.5,
                         centre,
