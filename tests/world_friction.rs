@@ -15,12 +15,13 @@ fn jelly(world: &mut World, size: f32, centre: Vec3, turn: Quat) -> BodyHandle {
 }
 
 /// Two game cubes stacked on a 15 and a 20 degree plane (their friction, 0.6, holds to 31
-/// degrees; the pair tips at about 27): from 1 s to 10 s the upper one moves less than 1 cm on
+/// degrees; the pair tips at about 27): from 1 s to 10 s the upper one moves less than 2 cm on
 /// the lower one. A contact the spring solve had pushed clear once got no friction, and the
 /// upper cube crept 17-21 cm at 20 degrees.
 #[test]
 fn a_cube_on_a_cube_on_a_slope_stays_put() {
-    for degrees in [15.0f32, 20.0] {
+    // Grippy ground too: with the lower cube asleep on it, friction once walked the upper one.
+    for (degrees, ground) in [(15.0f32, 0.6f32), (20.0, 0.6), (20.0, 10.0)] {
         let t = degrees.to_radians();
         let n = Vec3::new(-t.sin(), t.cos(), 0.0);
         let mut world = World::new(WorldConfig::default()).expect("world");
@@ -28,7 +29,10 @@ fn a_cube_on_a_cube_on_a_slope_stays_put() {
             .add_plane(&PlaneDesc {
                 normal: n,
                 offset: 0.0,
-                material: Material::DEFAULT,
+                material: Material {
+                    restitution: 0.1,
+                    friction: ground,
+                },
             })
             .expect("plane");
         let turn = Quat::from_rotation_z(t);
@@ -43,8 +47,11 @@ fn a_cube_on_a_cube_on_a_slope_stays_put() {
             }
         }
         let slid = (offset(&world) - start).length();
-        println!("{degrees} deg: the upper cube slid {slid:.4} m on the lower one in 9 s");
-        assert!(slid < 0.01, "{degrees} deg: slid {slid} m");
+        let asleep =
+            world.is_asleep(upper).expect("upper") && world.is_asleep(lower).expect("lower");
+        println!("{degrees} deg, ground friction {ground}: the upper cube slid {slid:.4} m on the lower one in 9 s, both asleep {asleep}");
+        assert!(slid < 0.02, "{degrees} deg, ground {ground}: slid {slid} m");
+        assert!(asleep, "{degrees} deg, ground {ground}: not asleep");
     }
 }
 

@@ -104,3 +104,31 @@ fn a_five_cube_tower_thrown_against_a_wall_stays_out_of_it() {
         );
     }
 }
+
+/// The 200-cube heap settles and sleeps within 10 s of simulated time, staying out of the walls
+/// and the ground. A sleeper's stale start positions once fed friction a phantom slide every
+/// substep, walking its awake neighbours, and 53-70 of the 200 were still awake at 10 s.
+#[test]
+fn two_hundred_cubes_heap_and_sleep_within_ten_seconds() {
+    let cubes = 200;
+    let mut pen = Pen::new(cubes, pen_config(inner_half_for(cubes))).expect("pen");
+    let mut asleep_at = None;
+    for step in 1..=600 {
+        pen.world.step(1.0 / 60.0).expect("step");
+        if pen.world.stats().bodies_awake == 0 {
+            asleep_at = Some(step as f32 / 60.0);
+            break;
+        }
+    }
+    let awake = pen.world.stats().bodies_awake;
+    let depth = pen.penetration();
+    println!(
+        "200 cubes: all asleep at {asleep_at:?} s ({awake} awake at the end), deepest in a wall {:.4} m, below ground {:.4} m",
+        depth.wall_depth, depth.below_ground
+    );
+    assert!(
+        asleep_at.is_some(),
+        "{awake} of {cubes} still awake at 10 s"
+    );
+    assert!(depth.wall_depth <= 0.01 && depth.below_ground <= 0.01 && depth.outside == 0);
+}

@@ -176,9 +176,14 @@ fn velocity(bodies: &[Body], side: Side) -> Vec3 {
     }
 }
 
-/// How far a side moved during this substep.
+/// How far a side moved during this substep. A sleeper has not moved: its start positions are
+/// those of the last substep it was awake, and friction undoing that stale "slide" every substep
+/// walked a cube resting on a sleeping one uphill (22 cm in 9 s on a 20 degree slope).
 fn displacement(bodies: &[Body], side: Side) -> Vec3 {
     let body = |b: u32| &bodies[b as usize];
+    if side.body().is_some_and(|b| body(b).asleep) {
+        return Vec3::ZERO;
+    }
     match side {
         Side::Static(_) => Vec3::ZERO,
         Side::Particle(b, i) => match &body(b).shape {
