@@ -138,6 +138,16 @@ fn readable(e: &serde_json::Error) -> String {
     }
 }
 
+/// A refused value as the file could have written it: plain in the usual range, in exponent
+/// form when tiny or huge (1e30, 2.8e-45), so the message stays short.
+fn shown(value: f32) -> String {
+    if value == 0.0 || (1e-3..1e6).contains(&value.abs()) {
+        format!("{value}")
+    } else {
+        format!("{value:e}")
+    }
+}
+
 impl Validator<'_> {
     fn within(
         &self,
@@ -149,7 +159,12 @@ impl Validator<'_> {
             true => Ok(()),
             false => Err(self.fail(
                 field.to_owned(),
-                &format!("must be within {}..={}", range.start(), range.end()),
+                &format!(
+                    "must be within {}..={}, got {}",
+                    range.start(),
+                    range.end(),
+                    shown(value)
+                ),
             )),
         }
     }
@@ -445,9 +460,10 @@ impl Validator<'_> {
             false => Err(self.fail(
                 field.to_owned(),
                 &format!(
-                    "must be within {}..={} m",
+                    "must be within {}..={} m, got {}",
                     limits::MIN_LENGTH,
-                    limits::MAX_LENGTH
+                    limits::MAX_LENGTH,
+                    shown(value)
                 ),
             )),
         }
@@ -1010,12 +1026,12 @@ mod tests {
         let err = edited("jelly", |j| j["jellies"][0]["size"] = 1e30.into());
         assert_eq!(
             err,
-            "edited.json: `jellies[0].size` must be within 0.001..=1000 m"
+            "edited.json: `jellies[0].size` must be within 0.001..=1000 m, got 1e30"
         );
         let err = edited("jelly", |j| j["jellies"][0]["size"] = 2.8e-45.into());
         assert_eq!(
             err,
-            "edited.json: `jellies[0].size` must be within 0.001..=1000 m"
+            "edited.json: `jellies[0].size` must be within 0.001..=1000 m, got 3e-45"
         );
         let err = edited("basic", |j| {
             j["spheres"][0]["centre"] = serde_json::json!([0, 1e5, 0])
