@@ -621,9 +621,7 @@ impl Validator<'_> {
             return Err(self.fail("camera.target".into(), "must differ from camera.eye"));
         }
         self.positive("camera.near", cam.near)?;
-        if !(1.0..=170.0).contains(&cam.fov_y_degrees) {
-            return Err(self.fail("camera.fov_y_degrees".into(), "must be within 1..=170"));
-        }
+        self.within("camera.fov_y_degrees", cam.fov_y_degrees, 1.0..=170.0)?;
         self.play()?;
         self.characters()?;
         self.nonzero_direction("sun.direction", &s.sun.direction)?;
@@ -655,7 +653,10 @@ impl Validator<'_> {
         self.finite("ground.tile", &[s.ground.tile])?;
         if let Some(t) = &s.ground.terrain {
             if !(2..=257).contains(&t.resolution) {
-                return Err(self.fail("ground.terrain.resolution".into(), "must be within 2..=257"));
+                return Err(self.fail(
+                    "ground.terrain.resolution".into(),
+                    &format!("must be within 2..=257, got {}", t.resolution),
+                ));
             }
             self.at_most(
                 "ground.terrain.hills",
@@ -696,9 +697,11 @@ impl Validator<'_> {
             if let Some(v) = &sp.velocity {
                 self.velocity(&format!("spheres[{i}].velocity"), v)?;
             }
-            if !(0.0..=1.0).contains(&sp.restitution) {
-                return Err(self.fail(format!("spheres[{i}].restitution"), "must be within 0..=1"));
-            }
+            self.within(
+                &format!("spheres[{i}].restitution"),
+                sp.restitution,
+                0.0..=1.0,
+            )?;
             self.within(&format!("spheres[{i}].mass"), sp.mass, 1e-3..=1e6)?;
         }
         for (i, j) in s.jellies.iter().enumerate() {
@@ -710,7 +713,7 @@ impl Validator<'_> {
             if !(0.0..=180.0).contains(&j.crease_degrees) {
                 return Err(self.fail(
                     format!("jellies[{i}].crease_degrees"),
-                    "must be within 0..=180",
+                    &format!("must be within 0..=180, got {}", shown(j.crease_degrees)),
                 ));
             }
             self.velocity(&format!("jellies[{i}].velocity"), &j.velocity)?;
@@ -732,7 +735,10 @@ impl Validator<'_> {
             if c.resolution.iter().any(|r| !(2..=128).contains(r)) {
                 return Err(self.fail(
                     format!("cloths[{i}].resolution"),
-                    "must be within 2..=128 on both axes",
+                    &format!(
+                        "must be within 2..=128 on both axes, got {:?}",
+                        c.resolution
+                    ),
                 ));
             }
             if let Some(k) = c
@@ -761,9 +767,7 @@ impl Validator<'_> {
         if let Some(d) = &s.dropper {
             self.position("dropper.centre", &d.centre)?;
             self.finite("dropper.half_width", &[d.half_width])?;
-            if !(0.5..=100.0).contains(&d.half_width) {
-                return Err(self.fail("dropper.half_width".into(), "must be within 0.5..=100"));
-            }
+            self.within("dropper.half_width", d.half_width, 0.5..=100.0)?;
             let reach = d.centre.map(f32::abs).map(|c| c + d.half_width);
             if reach.iter().any(|&r| r > s.ground.half_size) {
                 return Err(self.fail(
@@ -773,10 +777,16 @@ impl Validator<'_> {
                 ));
             }
             if !(1..=200).contains(&d.count) {
-                return Err(self.fail("dropper.count".into(), "must be within 1..=200"));
+                return Err(self.fail(
+                    "dropper.count".into(),
+                    &format!("must be within 1..=200, got {}", d.count),
+                ));
             }
             if !(1..=2000).contains(&d.max_cubes) {
-                return Err(self.fail("dropper.max_cubes".into(), "must be within 1..=2000"));
+                return Err(self.fail(
+                    "dropper.max_cubes".into(),
+                    &format!("must be within 1..=2000, got {}", d.max_cubes),
+                ));
             }
             if d.initial > d.max_cubes {
                 return Err(self.fail("dropper.initial".into(), "must be at most max_cubes"));
@@ -988,6 +998,15 @@ mod tests {
         });
         assert!(
             err.contains("`cloths[0].resolution[0]`: invalid value: floating point `2.5`, expected a whole number (0 or more)"),
+            "{err}"
+        );
+        let err = edited("level", |j| {
+            j["cloths"][0]["resolution"] = serde_json::json!([129.0, 3])
+        });
+        assert!(
+            err.contains(
+                "`cloths[0].resolution` must be within 2..=128 on both axes, got [129, 3]"
+            ),
             "{err}"
         );
         let err = edited("level", |j| {
