@@ -144,6 +144,15 @@ fn depth_inside(pos: &[Vec3], triangles: &[[u32; 3]], x: Vec3) -> f32 {
         .fold(f32::MAX, f32::min)
 }
 
+/// How deep the deepest of `points` inside the surface is (0 when none is).
+fn deepest_inside(pos: &[Vec3], triangles: &[[u32; 3]], points: &[Vec3]) -> f32 {
+    points
+        .iter()
+        .filter(|&&x| winding(pos, triangles, x) > 0.5)
+        .map(|&x| depth_inside(pos, triangles, x))
+        .fold(0.0, f32::max)
+}
+
 /// Points along the twelve edges of an axis-aligned box, every centimetre.
 fn box_edge_points(centre: Vec3, half: Vec3) -> Vec<Vec3> {
     let mut points = Vec::new();
@@ -208,11 +217,7 @@ fn drop_on_slab(thickness: f32, turn: Quat, offset: f32) -> Drop {
         world.step(1.0 / 60.0).expect("step");
         let pos = &world.mesh(cube).expect("mesh").particles.pos;
         let tris = world.triangles(cube).expect("triangles");
-        for &x in &edges {
-            if winding(pos, tris, x) > 0.5 {
-                d.edge_inside = d.edge_inside.max(depth_inside(pos, tris, x));
-            }
-        }
+        d.edge_inside = d.edge_inside.max(deepest_inside(pos, tris, &edges));
         let inside_slab = |p: &&Vec3| ((**p - slab_centre).abs() - half).max_element() < 0.0;
         d.in_slab = d.in_slab.max(pos.iter().filter(inside_slab).count());
         d.energy_rise = d.energy_rise.max(energy(&world, &[cube]) - e0);
@@ -290,11 +295,7 @@ fn a_cube_dropped_onto_a_blade_is_dented_no_deeper_than_its_skin() {
                 world.step(1.0 / 60.0).expect("step");
                 let pos = &world.mesh(cube).expect("mesh").particles.pos;
                 let tris = world.triangles(cube).expect("triangles");
-                for &x in &blade {
-                    if winding(pos, tris, x) > 0.5 {
-                        dent = dent.max(depth_inside(pos, tris, x));
-                    }
-                }
+                dent = dent.max(deepest_inside(pos, tris, &blade));
                 rise = rise.max(energy(&world, &[cube]) - e0);
             }
             println!(

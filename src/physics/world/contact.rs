@@ -358,8 +358,9 @@ fn push_out(bodies: &mut [Body], c: &Contact, w: f32) {
 }
 
 /// Inside the spring solve (between its sweeps): pushes apart whatever overlaps, split by
-/// inverse mass (the solve counts the push in the substep's motion), so springs and contacts settle together instead of the resting
-/// contacts undoing, after the solve, what the springs let in.
+/// inverse mass (the solve counts the push in the substep's motion), so springs and contacts
+/// settle together instead of the resting contacts undoing, after the solve, what the springs
+/// let in.
 pub(crate) fn push_apart(
     contacts: &mut [Contact],
     bodies: &mut [Body],
