@@ -4,6 +4,7 @@
 use glam::Vec3;
 
 use super::desc::{DeformableKind, Material};
+use super::shape_guard::ShapeGuard;
 use super::tri_tree::TriTree;
 use crate::physics::quadtree::ObjectId;
 use crate::physics::{SpringMesh, Stepper};
@@ -36,6 +37,8 @@ pub(crate) struct Deformable {
     pub speed: f32,
     /// Contacts per particle in this substep (counted for [`super::StepStats`], then cleared).
     pub contact_count: Vec<u16>,
+    /// Turns the body back when it collapses or turns inside out.
+    pub guard: ShapeGuard,
 }
 
 impl Deformable {

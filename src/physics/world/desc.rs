@@ -275,6 +275,9 @@ pub struct StepStats {
     pub woken: u32,
     /// Bodies put back after their step diverged.
     pub bodies_restored: u32,
+    /// Soft bodies collapsed or inside out at the end of the step (below half their rest
+    /// volume), being pulled back towards their rest shape.
+    pub bodies_collapsed: u32,
 }
 
 /// Why a world operation failed.

@@ -12,6 +12,7 @@ mod debug;
 mod desc;
 mod geometry;
 mod narrow;
+mod shape_guard;
 mod statics;
 mod sweep;
 mod tri_tree;
@@ -217,6 +218,12 @@ impl World {
             tree_stale: false,
             speed: 0.0,
             contact_count: vec![0; n],
+            guard: shape_guard::ShapeGuard::new(
+                desc.kind,
+                x,
+                &desc.mesh.particles.inv_mass,
+                &desc.triangles,
+            ),
             pred: desc.mesh.particles.pos.clone(),
             start: desc.mesh.particles.pos.clone(),
             good: desc.mesh.particles.pos.clone(),
@@ -420,20 +427,7 @@ impl World {
     /// Where the segment `from..to` first enters a static collider through its surface: the
     /// fraction along the segment and the outward normal there (planes included).
     pub fn cast_statics(&self, from: Vec3, to: Vec3) -> Option<(f32, Vec3)> {
-        let mut best: Option<(f32, Vec3)> = None;
-        for s in &self.statics {
-            let hit = match &s.shape {
-                Static::Plane { normal, offset } => {
-                    let (d0, d1) = (normal.dot(from) - offset, normal.dot(to) - offset);
-                    (d0 >= 0.0 && d1 < 0.0).then(|| (d0 / (d0 - d1), *normal))
-                }
-                _ => s.entry(from, to).map(|e| (e.t, e.normal)),
-            };
-            if let Some(h) = hit.filter(|h| best.is_none_or(|b| h.0 < b.0)) {
-                best = Some(h);
-            }
-        }
-        best
+        cast(&self.statics, from, to)
     }
 
     /// Puts a ball somewhere else with a new velocity (wakes it).
@@ -497,6 +491,24 @@ impl World {
 }
 
 /// Rejects configurations the step cannot run with.
+/// [`World::cast_statics`] over `statics`.
+fn cast(statics: &[StaticCollider], from: Vec3, to: Vec3) -> Option<(f32, Vec3)> {
+    let mut best: Option<(f32, Vec3)> = None;
+    for s in statics {
+        let hit = match &s.shape {
+            Static::Plane { normal, offset } => {
+                let (d0, d1) = (normal.dot(from) - offset, normal.dot(to) - offset);
+                (d0 >= 0.0 && d1 < 0.0).then(|| (d0 / (d0 - d1), *normal))
+            }
+            _ => s.entry(from, to).map(|e| (e.t, e.normal)),
+        };
+        if let Some(h) = hit.filter(|h| best.is_none_or(|b| h.0 < b.0)) {
+            best = Some(h);
+        }
+    }
+    best
+}
+
 fn validate(config: &WorldConfig) -> Result<(), WorldError> {
     config.step.validate()?;
     if config.collision_iterations == 0 || config.resting_iterations == 0 {

@@ -77,6 +77,9 @@ impl World {
             self.find_contacts(h, (substeps - k) as f32 * h)?; // 3
             self.resolve_colliding(); // 4
             let pushed = self.integrate(h)?; // 5
+            if k == 0 {
+                self.reshape_collapsed();
+            }
 
             // 7 before 6 as well: resting contacts push out of the nearest surface, which for a
             // particle past a thin wall's middle is the far one.
@@ -85,6 +88,7 @@ impl World {
             self.sweep(h); // 7
         }
         self.check_divergence();
+        self.check_collapsed(dt);
         self.update_sleep(dt);
         Ok(())
     }
