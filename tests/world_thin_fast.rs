@@ -134,14 +134,13 @@ fn enclosed_volume(world: &World, h: BodyHandle) -> f32 {
         .sum()
 }
 
-/// Cubes of 0.3 and 0.5 m thrown face first at 30, 50 and 80 m/s into a 5 cm wall: the impact
-/// crushes them, some inside out (a README-only trial found a 50 m/s throw left the cube inverted
-/// for good: inside out, every spring can sit at its rest length). Each is back within 15 % of its
-/// rest volume 2 s after the throw, stays so, and its energy never rises.
+/// Cubes of 0.3 and 0.5 m thrown face first at 30, 50 and 80 m/s into a 5 cm wall: the volume
+/// floor holds each above 0.7 of its rest volume (before it, 4 of the 6 turned inside out, down to
+/// -1.12, and stayed so: inside out, every spring can sit at its rest length), each is within 5 %
+/// of its rest volume from 2 s on, and its energy never rises.
 #[test]
-fn a_cube_turned_inside_out_by_a_wall_turns_back() {
+fn a_cube_thrown_into_a_wall_is_never_crushed_inside_out() {
     let mut failures = Vec::new();
-    let mut inverted = 0;
     for size in [0.3f32, 0.5] {
         for speed in [30.0f32, 50.0, 80.0] {
             let mut world = world_with_ground(WorldConfig::default(), Material::DEFAULT);
@@ -149,7 +148,7 @@ fn a_cube_turned_inside_out_by_a_wall_turns_back() {
             let start = Vec3::new(-0.5 * size - 0.05, 1.5, 0.0);
             let cube = jelly(&mut world, size, start, Quat::IDENTITY, Vec3::X * speed);
             let (v0, e0) = (enclosed_volume(&world, cube), energy(&world, &[cube]));
-            let (mut least, mut off, mut rise, mut collapsed) = (f32::MAX, 0.0f32, f64::MIN, 0);
+            let (mut least, mut off, mut rise) = (f32::MAX, 0.0f32, f64::MIN);
             for step in 0..300 {
                 world.step(1.0 / 60.0).expect("step");
                 let v = enclosed_volume(&world, cube) / v0;
@@ -158,27 +157,115 @@ fn a_cube_turned_inside_out_by_a_wall_turns_back() {
                     off = off.max((v - 1.0).abs());
                 }
                 rise = rise.max(energy(&world, &[cube]) - e0);
-                collapsed += world.stats().bodies_collapsed;
             }
             println!(
                 "{size} m cube at {speed} m/s: volume down to {least:.3} of rest, within \
-                 {off:.3} of it from 2 s to 5 s, {collapsed} steps pulled back, energy rise \
-                 {rise:.3} J of {e0:.1} J"
+                 {off:.3} of it from 2 s to 5 s, energy rise {rise:.3} J of {e0:.1} J"
             );
-            inverted += usize::from(least < 0.0);
-            if off > 0.15 || rise > ENERGY_ROUNDING * e0 {
-                failures.push((size, speed, off, rise));
+            if least < 0.7 || off > 0.05 || rise > ENERGY_ROUNDING * e0 {
+                failures.push((size, speed, least, off, rise));
             }
         }
     }
-    // The case the test is for: the impact really turns cubes inside out.
-    assert!(
-        inverted >= 2,
-        "only {inverted} throws turned the cube inside out"
-    );
     assert!(
         failures.is_empty(),
-        "(size, speed, volume off, energy rise): {failures:?}"
+        "(size, speed, least volume, volume off, energy rise): {failures:?}"
+    );
+}
+
+/// A game cube turned inside out by hand (mirrored about its centre: every spring at its rest
+/// length, so its springs never turn it back), flying and lying on the ground: the shape guard
+/// puts it back into its shape in the next step, it stays so, and its energy never rises.
+#[test]
+fn a_cube_turned_inside_out_turns_back() {
+    // Flying for 0.5 s (it lands later), lying for 2 s.
+    let lying = Vec3::new(0.0, 0.25 + SKIN + 0.005, 0.0);
+    for (name, centre, velocity, steps) in [
+        (
+            "flying",
+            Vec3::new(0.0, 2.0, 0.0),
+            Vec3::new(2.0, 1.0, 0.5),
+            30,
+        ),
+        ("on the ground", lying, Vec3::ZERO, 120),
+    ] {
+        let mut world = world_with_ground(WorldConfig::default(), Material::DEFAULT);
+        let cube = jelly(&mut world, 0.5, centre, Quat::IDENTITY, velocity);
+        let v0 = enclosed_volume(&world, cube);
+        for p in &mut world.mesh_mut(cube).expect("mesh").particles.pos {
+            p.x = 2.0 * centre.x - p.x;
+        }
+        let e0 = energy(&world, &[cube]);
+        assert!(
+            enclosed_volume(&world, cube) < -0.99 * v0,
+            "{name}: mirrored"
+        );
+        let (mut off, mut rise) = (0.0f32, f64::MIN);
+        for step in 0..steps {
+            world.step(1.0 / 60.0).expect("step");
+            if step >= 1 {
+                off = off.max((enclosed_volume(&world, cube) / v0 - 1.0).abs());
+            }
+            rise = rise.max(energy(&world, &[cube]) - e0);
+        }
+        println!("{name}: volume within {off:.4} of rest from the second step, energy rise {rise:.4} J of {e0:.1} J");
+        assert!(off < 0.05, "{name}: volume {off} off its rest");
+        assert!(rise <= ENERGY_ROUNDING * e0, "{name}: energy rose {rise} J");
+    }
+}
+
+/// Four game cubes with 1 kg particles stacked (57 kg each on springs of 1500 N/m: a load the
+/// lower ones cannot carry): the stack topples, but no cube collapses inside out and the energy
+/// never rises (before the volume floor: +1257 %, the cubes merged into a blob).
+#[test]
+fn an_overloaded_stack_topples_without_gaining_energy() {
+    let material = wobble::scene::JellyMaterialDesc {
+        particle_mass: 1.0,
+        ..Default::default()
+    };
+    let mut world = world_with_ground(WorldConfig::default(), Material::DEFAULT);
+    let cubes: Vec<BodyHandle> = (0..4)
+        .map(|k| {
+            let centre = Vec3::new(
+                0.0,
+                0.255 + SKIN + k as f32 * (0.5 + 2.0 * SKIN + 0.01),
+                0.0,
+            );
+            let desc = wobble::scene::JellyDesc {
+                shape: Some(wobble::scene::JellyShape::Cube),
+                mesh: None,
+                node: None,
+                open: false,
+                centre: centre.to_array(),
+                size: 0.5,
+                color: [0.5; 3],
+                normals: wobble::scene::NormalMode::Face,
+                crease_degrees: 60.0,
+                stiffness: 1500.0,
+                velocity: [0.0; 3],
+            };
+            wobble::game::add_jelly_with(&mut world, &desc, &material)
+                .expect("jelly")
+                .handle
+        })
+        .collect();
+    let v0 = enclosed_volume(&world, cubes[0]);
+    let e0 = energy(&world, &cubes);
+    let (mut least, mut rise) = (f32::MAX, f64::MIN);
+    for _ in 0..600 {
+        world.step(1.0 / 60.0).expect("step");
+        for &c in &cubes {
+            least = least.min(enclosed_volume(&world, c) / v0);
+        }
+        rise = rise.max(energy(&world, &cubes) - e0);
+    }
+    println!(
+        "overloaded stack: volume down to {least:.3} of rest, energy rise {rise:.2} J of {e0:.1} J"
+    );
+    assert!(least > 0.5, "a cube collapsed to {least} of its volume");
+    assert!(
+        rise <= ENERGY_ROUNDING * e0,
+        "energy rose {rise} J of {e0} J"
     );
 }
 

@@ -17,7 +17,7 @@ mod tuning;
 
 pub use animator::{Animator, Gaits, Layer};
 pub use balls::Ball;
-pub use bodies::{add_jelly, BodyError, Deformable};
+pub use bodies::{add_jelly, add_jelly_with, BodyError, Deformable};
 pub use camera::{CameraRig, OrbitCamera};
 pub use input::{InputState, Pointer};
 pub use interact::{Grab, MAX_THROWN};

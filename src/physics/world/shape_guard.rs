@@ -7,6 +7,13 @@
 //! body, so the goal is never inside out), about its centre of mass, moving as a rigid body with
 //! its momentum.
 //!
+//! Most collapses never happen: with XPBD, every soft body with contacts is held above
+//! [`FLOOR`] of its rest volume inside the spring solve (one projection of the volume
+//! constraint per iteration, with the contact pushes), so a body squashed by a throw or a load
+//! it cannot carry bulges instead of caving in. Above the floor nothing changes (the 200-cube pen
+//! never reaches it). The reset is for what gets past the floor: the force-based integrators,
+//! bodies with no contacts, a body turned inside out from code.
+//!
 //! Why a reset rather than a gradual pull: pulling part of the way compresses the springs, which
 //! then push back, and the pull's work became motion (a 0.5 m cube crushed on a blade gained
 //! 1-7 kJ on its 1 kJ). The reset leaves every spring at rest and the centre of mass where it
@@ -34,6 +41,11 @@ use super::{cast, World};
 pub(crate) const COLLAPSED: f32 = 0.5;
 /// Volume fraction above which a collapsed body counts as recovered.
 pub(crate) const RECOVERED: f32 = 0.8;
+/// Volume fraction an XPBD soft body with contacts is held above inside the spring solve: a body
+/// squashed under a load it cannot carry bulges instead of collapsing (four stacked cubes of
+/// 57 kg on 1500 N/m springs collapsed inside out, pushed each other in rather than out, and
+/// gained 1257 %).
+pub(crate) const FLOOR: f32 = 0.8;
 /// Seconds a body may stay collapsed, reset every step, before the guard gives up on it until it
 /// recovers by itself: something holds it collapsed.
 const GIVE_UP: f32 = 1.0;
@@ -149,6 +161,46 @@ impl ShapeGuard {
         true
     }
 
+    /// Holds the body's volume above [`FLOOR`] of its rest volume: one projection of the
+    /// inequality constraint `V >= FLOOR V0` (the gradient of the enclosed volume, Müller et al.
+    /// 2007), as a contact push is one.
+    pub fn hold_floor(&mut self, pos: &mut [Vec3], inv_mass: &[f32], tris: &[[u32; 3]]) {
+        if self.rest.len() != pos.len() {
+            return;
+        }
+        let Some(centre) = mass_centre(pos, inv_mass) else {
+            return;
+        };
+        let floor = FLOOR * self.rest_volume;
+        let v = volume(pos, tris, centre);
+        // An inside-out or collapsed body is the reset's: pushed from inside out in one
+        // projection, a mirrored cube on the ground took 2.9 kJ of motion.
+        if !(v < floor && v > 0.0) || self.collapsed {
+            return;
+        }
+        let grad = &mut self.goal;
+        grad.fill(Vec3::ZERO);
+        for t in tris {
+            let [a, b, c] = t.map(|k| pos[k as usize] - centre);
+            let [i, j, k] = t.map(|k| k as usize);
+            grad[i] += b.cross(c) / 6.0;
+            grad[j] += c.cross(a) / 6.0;
+            grad[k] += a.cross(b) / 6.0;
+        }
+        let denom: f32 = grad
+            .iter()
+            .zip(inv_mass)
+            .map(|(g, &w)| w * g.length_squared())
+            .sum();
+        if denom <= 0.0 || !denom.is_finite() {
+            return;
+        }
+        let lambda = (floor - v) / denom;
+        for ((x, g), &w) in pos.iter_mut().zip(grad.iter()).zip(inv_mass) {
+            *x += *g * (lambda * w);
+        }
+    }
+
     /// Puts the body at the goal.
     fn reset(&self, pos: &mut [Vec3], vel: &mut [Vec3]) {
         pos.copy_from_slice(&self.goal);
@@ -180,6 +232,19 @@ impl World {
                 });
             if fits {
                 d.guard.reset(&mut p.pos, &mut p.vel);
+            }
+        }
+    }
+
+    /// Holds every awake XPBD soft body above its volume floor (inside the solve, on the
+    /// positions handed out to the contacts).
+    pub(super) fn hold_volume_floors(&mut self) {
+        for &i in &self.awake {
+            if let Shape::Deformable(d) = &mut self.bodies[i as usize].shape {
+                if d.stepper.is_xpbd() {
+                    let p = &mut d.mesh.particles;
+                    d.guard.hold_floor(&mut p.pos, &p.inv_mass, &d.triangles);
+                }
             }
         }
     }
