@@ -336,6 +336,9 @@ struct Drop {
     in_slab: usize,
     energy_rise: f64,
     e0: f64,
+    /// The body's volume at the end over its rest volume (a crushed or inverted body hides the
+    /// slab from the winding test).
+    end_volume: f32,
 }
 
 fn drop_on_slab(thickness: f32, turn: Quat, offset: f32) -> Drop {
@@ -356,8 +359,9 @@ fn drop_on_slab(thickness: f32, turn: Quat, offset: f32) -> Drop {
     let start = Vec3::new(offset, 11.0, 0.1);
     let cube = jelly(&mut world, 0.5, start, turn, Vec3::ZERO);
     let edges = box_edge_points(slab_centre, half);
-    let e0 = energy(&world, &[cube]);
+    let (e0, v0) = (energy(&world, &[cube]), enclosed_volume(&world, cube));
     let mut d = Drop {
+        end_volume: 1.0,
         edge_inside: 0.0,
         in_slab: 0,
         energy_rise: f64::MIN,
@@ -372,6 +376,7 @@ fn drop_on_slab(thickness: f32, turn: Quat, offset: f32) -> Drop {
         d.in_slab = d.in_slab.max(pos.iter().filter(inside_slab).count());
         d.energy_rise = d.energy_rise.max(energy(&world, &[cube]) - e0);
     }
+    d.end_volume = enclosed_volume(&world, cube) / v0;
     d
 }
 
@@ -394,11 +399,16 @@ fn a_tilted_cube_dropped_from_ten_metres_is_never_impaled_by_a_thin_slab() {
                 println!(
                     "slab {thickness} m, tilt {name}, {offset} m off centre: slab edge at most \
                      {:.4} m inside the body, {} particles in the slab, energy rise {:.4} J of \
-                     {:.1} J",
-                    d.edge_inside, d.in_slab, d.energy_rise, d.e0
+                     {:.1} J, volume at the end {:.3} of rest",
+                    d.edge_inside, d.in_slab, d.energy_rise, d.e0, d.end_volume
                 );
-                // Within the 2 cm skin: the edge may dent the surface, never run through it.
-                if d.edge_inside > SKIN || d.in_slab > 0 || d.energy_rise > ENERGY_ROUNDING * d.e0 {
+                // Within the 2 cm skin: the edge may dent the surface, never run through it;
+                // and the body ends upright.
+                if d.edge_inside > SKIN
+                    || d.in_slab > 0
+                    || d.energy_rise > ENERGY_ROUNDING * d.e0
+                    || d.end_volume < 0.9
+                {
                     failures.push((thickness, name, offset));
                 }
             }
