@@ -46,6 +46,8 @@ pub(crate) const RECOVERED: f32 = 0.8;
 /// 57 kg on 1500 N/m springs collapsed inside out, pushed each other in rather than out, and
 /// gained 1257 %).
 pub(crate) const FLOOR: f32 = 0.8;
+/// How close to the floor the bound on a body's volume may come before it is measured.
+const FLOOR_MARGIN: f32 = 0.02;
 /// Seconds a body may stay collapsed, reset every step, before the guard gives up on it until it
 /// recovers by itself: something holds it collapsed.
 const GIVE_UP: f32 = 1.0;
@@ -58,6 +60,12 @@ const ROTATION_ITERATIONS: usize = 20;
 pub(crate) struct ShapeGuard {
     rest: Vec<Vec3>,
     rest_volume: f32,
+    /// Rest surface area over rest volume (1/m): how fast the volume fraction can fall per metre
+    /// the particles move relative to each other.
+    area_ratio: f32,
+    /// A lower bound on the volume fraction now: measured, then lowered by what the motion since
+    /// could have taken, so the floor measures only a body that may be near it.
+    fraction: f32,
     turn: Quat,
     pub collapsed: bool,
     /// Seconds collapsed so far.
@@ -87,6 +95,8 @@ impl ShapeGuard {
             goal_vel: vec![Vec3::ZERO; pos.len()],
             rest: pos.iter().map(|&x| x - centre).collect(),
             rest_volume,
+            area_ratio: area(pos, tris) / rest_volume,
+            fraction: 1.0,
             turn: Quat::IDENTITY,
             collapsed: false,
             collapsed_for: 0.0,
@@ -105,6 +115,7 @@ impl ShapeGuard {
             return false;
         };
         let fraction = volume(pos, tris, centre) / self.rest_volume;
+        self.fraction = fraction;
         let was = self.collapsed;
         if was && fraction >= RECOVERED {
             self.collapsed_for = 0.0;
@@ -164,15 +175,29 @@ impl ShapeGuard {
     /// Holds the body's volume above [`FLOOR`] of its rest volume: one projection of the
     /// inequality constraint `V >= FLOOR V0` (the gradient of the enclosed volume, Müller et al.
     /// 2007), as a contact push is one.
-    pub fn hold_floor(&mut self, pos: &mut [Vec3], inv_mass: &[f32], tris: &[[u32; 3]]) {
+    /// `reach` bounds how far any two particles moved towards each other since the last call
+    /// (twice the fastest particle's motion in the substep): far from the floor, nothing is
+    /// measured (the measurement was a tenth of the 200-cube pen's step).
+    pub fn hold_floor(
+        &mut self,
+        pos: &mut [Vec3],
+        inv_mass: &[f32],
+        tris: &[[u32; 3]],
+        reach: f32,
+    ) {
         if self.rest.len() != pos.len() {
             return;
         }
-        let Some(centre) = mass_centre(pos, inv_mass) else {
+        let fall = self.area_ratio * reach;
+        if self.fraction - fall > FLOOR + FLOOR_MARGIN && fall.is_finite() {
+            self.fraction -= fall;
             return;
-        };
+        }
+        // Any point near the body keeps f32's digits; the centre of mass would cost a pass.
+        let centre = pos[0];
         let floor = FLOOR * self.rest_volume;
         let v = volume(pos, tris, centre);
+        self.fraction = v / self.rest_volume;
         // An inside-out or collapsed body is the reset's: pushed from inside out in one
         // projection, a mirrored cube on the ground took 2.9 kJ of motion.
         if !(v < floor && v > 0.0) || self.collapsed {
@@ -199,6 +224,7 @@ impl ShapeGuard {
         for ((x, g), &w) in pos.iter_mut().zip(grad.iter()).zip(inv_mass) {
             *x += *g * (lambda * w);
         }
+        self.fraction = FLOOR;
     }
 
     /// Puts the body at the goal.
@@ -238,12 +264,14 @@ impl World {
 
     /// Holds every awake XPBD soft body above its volume floor (inside the solve, on the
     /// positions handed out to the contacts).
-    pub(super) fn hold_volume_floors(&mut self) {
+    pub(super) fn hold_volume_floors(&mut self, h: f32) {
         for &i in &self.awake {
             if let Shape::Deformable(d) = &mut self.bodies[i as usize].shape {
                 if d.stepper.is_xpbd() {
                     let p = &mut d.mesh.particles;
-                    d.guard.hold_floor(&mut p.pos, &p.inv_mass, &d.triangles);
+                    let reach = 2.0 * d.speed * h;
+                    d.guard
+                        .hold_floor(&mut p.pos, &p.inv_mass, &d.triangles, reach);
                 }
             }
         }
@@ -273,6 +301,16 @@ fn mass_centre(pos: &[Vec3], inv_mass: &[f32]) -> Option<Vec3> {
     }
     let c = sum / mass;
     c.is_finite().then_some(c)
+}
+
+/// Total area of the triangles.
+fn area(pos: &[Vec3], tris: &[[u32; 3]]) -> f32 {
+    tris.iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|k| pos[k as usize]);
+            0.5 * (b - a).cross(c - a).length()
+        })
+        .sum()
 }
 
 /// Signed volume a closed, outward-wound surface encloses (measured about `origin` so that f32

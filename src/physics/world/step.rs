@@ -350,7 +350,7 @@ impl World {
             if contacts {
                 self.each_xpbd(|s, m| s.xpbd_positions_out(m));
                 push_apart(&mut self.contacts, &mut self.bodies, &self.statics, h);
-                self.hold_volume_floors();
+                self.hold_volume_floors(h);
                 self.each_xpbd(|s, m| s.xpbd_positions_in(m));
             }
             self.each_xpbd(|s, _| s.xpbd_sweep(false));
