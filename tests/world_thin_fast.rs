@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::world::{game_jelly, world_with_ground};
+use common::world::{game_jelly, jelly_cube_desc, world_with_ground};
 use glam::{Quat, Vec3};
 use wobble::game::box_collider;
 use wobble::physics::world::{BodyHandle, Material, TriMeshDesc, World, WorldConfig};
@@ -231,19 +231,7 @@ fn an_overloaded_stack_topples_without_gaining_energy() {
                 0.255 + SKIN + k as f32 * (0.5 + 2.0 * SKIN + 0.01),
                 0.0,
             );
-            let desc = wobble::scene::JellyDesc {
-                shape: Some(wobble::scene::JellyShape::Cube),
-                mesh: None,
-                node: None,
-                open: false,
-                centre: centre.to_array(),
-                size: 0.5,
-                color: [0.5; 3],
-                normals: wobble::scene::NormalMode::Face,
-                crease_degrees: 60.0,
-                stiffness: 1500.0,
-                velocity: [0.0; 3],
-            };
+            let desc = jelly_cube_desc(0.5, centre, Vec3::ZERO, 1500.0);
             wobble::game::add_jelly_with(&mut world, &desc, &material)
                 .expect("jelly")
                 .handle

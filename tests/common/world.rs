@@ -27,7 +27,24 @@ pub fn game_jelly(
     velocity: Vec3,
     stiffness: f32,
 ) -> BodyHandle {
-    let desc = wobble::scene::JellyDesc {
+    let desc = jelly_cube_desc(size, centre, velocity, stiffness);
+    let h = wobble::game::add_jelly(world, &desc).expect("jelly").handle;
+    let mut mesh = world.mesh(h).expect("mesh").clone();
+    for p in &mut mesh.particles.pos {
+        *p = centre + turn * (*p - centre);
+    }
+    *world.mesh_mut(h).expect("mesh") = mesh;
+    h
+}
+
+/// The scene description of a game jelly cube of side `size` at `centre`.
+pub fn jelly_cube_desc(
+    size: f32,
+    centre: Vec3,
+    velocity: Vec3,
+    stiffness: f32,
+) -> wobble::scene::JellyDesc {
+    wobble::scene::JellyDesc {
         shape: Some(wobble::scene::JellyShape::Cube),
         mesh: None,
         node: None,
@@ -39,14 +56,7 @@ pub fn game_jelly(
         crease_degrees: 60.0,
         stiffness,
         velocity: velocity.to_array(),
-    };
-    let h = wobble::game::add_jelly(world, &desc).expect("jelly").handle;
-    let mut mesh = world.mesh(h).expect("mesh").clone();
-    for p in &mut mesh.particles.pos {
-        *p = centre + turn * (*p - centre);
     }
-    *world.mesh_mut(h).expect("mesh") = mesh;
-    h
 }
 
 /// A stiff soft cube ready to add to a world.
