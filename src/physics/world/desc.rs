@@ -276,7 +276,8 @@ pub struct StepStats {
     /// Bodies put back after their step diverged.
     pub bodies_restored: u32,
     /// Soft bodies collapsed or inside out at the end of the step (below half their rest
-    /// volume), being pulled back towards their rest shape.
+    /// volume), awake or asleep: reset into their rest shape in the next step where that shape is
+    /// clear of static geometry.
     pub bodies_collapsed: u32,
 }
 

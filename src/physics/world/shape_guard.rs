@@ -287,8 +287,13 @@ impl World {
             if d.guard.check(&p.pos, &p.inv_mass, &d.triangles, dt) {
                 log::info!("body {i}: collapsed or inside out, putting it back into its shape");
             }
-            self.stats.bodies_collapsed += u32::from(d.guard.collapsed);
         }
+        // Sleepers too: one that fell asleep inside out (its reset refused) still is.
+        self.stats.bodies_collapsed = self
+            .bodies
+            .iter()
+            .filter(|b| matches!(&b.shape, Shape::Deformable(d) if d.guard.collapsed))
+            .count() as u32;
     }
 }
 
