@@ -490,7 +490,6 @@ impl World {
     }
 }
 
-/// Rejects configurations the step cannot run with.
 /// [`World::cast_statics`] over `statics`.
 fn cast(statics: &[StaticCollider], from: Vec3, to: Vec3) -> Option<(f32, Vec3)> {
     let mut best: Option<(f32, Vec3)> = None;
@@ -509,6 +508,7 @@ fn cast(statics: &[StaticCollider], from: Vec3, to: Vec3) -> Option<(f32, Vec3)>
     best
 }
 
+/// Rejects configurations the step cannot run with.
 fn validate(config: &WorldConfig) -> Result<(), WorldError> {
     config.step.validate()?;
     if config.collision_iterations == 0 || config.resting_iterations == 0 {

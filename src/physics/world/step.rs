@@ -41,6 +41,10 @@ impl World {
     ///    static mesh's edge or corner that passed through a soft body's face pushes that face
     ///    back.
     ///
+    /// With XPBD the contact pushes are followed by the volume floor, and in the first substep
+    /// a soft body found collapsed or inside out at the end of the last step is reset into its
+    /// rest shape after stage 5 (see `shape_guard`).
+    ///
     /// After the substeps, every awake soft body or cloth is checked: a non-finite state or a
     /// particle faster than the step's `runaway_speed` puts the body back where it ended the last
     /// good step, at rest; it is counted in [`StepStats::bodies_restored`] and
