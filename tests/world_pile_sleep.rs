@@ -27,7 +27,7 @@ fn a_two_layer_heap_sleeps_and_a_dropped_ball_wakes_only_its_neighbourhood() {
     };
     let still = awake(&pen).len();
     println!("10 s: {still} of {cubes} cubes awake");
-    // Measured 9 (the last ones creep at about 2 cm/s where cubes lean on the walls).
+    // Measured 0 (9 once; the last ones creep at about 2 cm/s where cubes lean on the walls).
     assert!(
         still * 5 <= cubes as usize,
         "{still} of {cubes} still awake at 10 s"
@@ -76,11 +76,13 @@ fn a_two_layer_heap_sleeps_and_a_dropped_ball_wakes_only_its_neighbourhood() {
     );
     assert!(touched >= 1, "the ball woke none of the cubes it hit");
     // Those it hits push their neighbours, which wake; the rest of the heap sleeps on. Measured
-    // 7 cubes, 1.21 m away at most; 21 (1.6 m) while waking read the particles' mean velocity,
-    // which a cube wobbling in place (or just woken) has, instead of its sustained motion.
+    // 13 cubes, 1.23 m away at most (11 before the ball kept the contact pushes as velocity and
+    // so bounced off the heap instead of sinking into it); 21 (1.6 m) while waking read the
+    // particles' mean velocity, which a cube wobbling in place (or just woken) has, instead of
+    // its sustained motion.
     assert!(farthest <= 1.6, "a cube {farthest} m from the ball woke");
     assert!(
-        woken.len() * 6 <= cubes as usize,
+        woken.len() * 5 <= cubes as usize,
         "{} cubes woke",
         woken.len()
     );

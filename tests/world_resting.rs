@@ -2,7 +2,9 @@
 
 mod common;
 
-use common::world::{centroid, convex_penetration, soft_cube, surface_gap, world_with_ground};
+use common::world::{
+    centroid, convex_penetration, jelly_cube_desc, soft_cube, surface_gap, world_with_ground,
+};
 use glam::Vec3;
 use wobble::physics::world::{BodyHandle, Material, SphereDesc, WorldConfig};
 
@@ -158,4 +160,66 @@ fn parameter_change_wakes_a_sleeping_body() {
     assert!(world.is_asleep(cubes[2]).expect("body"));
     world.step(DT).expect("step");
     assert_eq!(world.stats().bodies_awake, 2);
+}
+
+/// Most energy, relative to the start, while a rigid ball of `mass` kg dropped from 6 cm settles
+/// on a game jelly (0.5 m, `stiffness` N/m) of `shape` resting on the ground; and the height of
+/// the ball's bottom at the end.
+fn ball_on_jelly(shape: wobble::scene::JellyShape, stiffness: f32, mass: f32) -> (f64, f32) {
+    let mut world = world_with_ground(WorldConfig::default(), Material::DEFAULT);
+    let mut desc = jelly_cube_desc(
+        SIZE,
+        Vec3::new(0.0, 0.5 * SIZE + 0.021, 0.0),
+        Vec3::ZERO,
+        stiffness,
+    );
+    desc.shape = Some(shape);
+    wobble::game::add_jelly(&mut world, &desc).expect("jelly");
+    let radius = 0.4 * SIZE;
+    let ball = world
+        .add_sphere(&SphereDesc {
+            position: Vec3::new(0.0, SIZE + 0.06 + radius, 0.0),
+            velocity: Vec3::ZERO,
+            radius,
+            mass,
+            material: Material::DEFAULT,
+        })
+        .expect("ball");
+    let start = world.energy();
+    let mut most = start;
+    for _ in 0..180 {
+        world.step(DT).expect("step");
+        most = most.max(world.energy());
+    }
+    let (p, _) = world.position_velocity(ball).expect("ball");
+    ((most - start) / start, p.y - radius)
+}
+
+#[test]
+fn a_heavy_ball_settling_on_a_jelly_never_gains_energy() {
+    use wobble::scene::JellyShape::{Ball, Cube};
+    // The contact pushes inside the spring solve move the ball too; before they counted as its
+    // velocity, a ball 7x the cube's mass settling on it raised the energy by 68 %. The 20 kg
+    // ball on the cube at 1500 N/m peaks 0.17 % above the start, the solve's lag at that load
+    // ratio (0 at 16 substeps), so the cases here stay below it.
+    for (shape, stiffness, mass) in [
+        (Cube, 1500.0, 2.0),
+        (Cube, 1500.0, 5.0),
+        (Cube, 300.0, 20.0),
+        (Ball, 300.0, 20.0),
+        (Ball, 1500.0, 20.0),
+    ] {
+        let (gain, bottom) = ball_on_jelly(shape, stiffness, mass);
+        assert!(
+            gain <= 1e-4,
+            "{mass} kg ball on a {stiffness} N/m {shape:?}: energy rose by {:.3} %",
+            100.0 * gain
+        );
+        // Squashed, not pierced: jelly is left between the ball and the ground (a ball on a
+        // jelly ball rolls off it, as it should).
+        assert!(
+            shape == Ball || bottom > 0.1 * SIZE,
+            "{mass} kg ball on a {shape:?} sank to {bottom} m above the ground"
+        );
+    }
 }

@@ -376,14 +376,21 @@ pub(crate) fn push_apart(
             continue;
         }
         push_out(bodies, c, w);
-        // The push is the other side's motion: the kinematic capsule feels it as an impulse
-        // (standing on a jelly, walking into one), like the resting impulses.
+        // The push is part of the substep's motion, so it is velocity too, as the solve makes
+        // it for particles: a ball keeps its share (a ball that only moved gave the particles
+        // it pushed their momentum for free, and a 20 kg ball settling on a jelly cube raised
+        // the energy by 68 %), and the kinematic capsule feels it as an impulse (standing on a
+        // jelly, walking into one), like the resting impulses.
         let impulse = c.normal * (c.depth / (w * h));
         for (side, sign) in [(c.a, 1.0), (c.b, -1.0)] {
-            if let Side::Capsule(k) = side {
-                if let Shape::Capsule(cap) = &mut bodies[k as usize].shape {
-                    cap.received += impulse * sign;
+            match side {
+                Side::Ball(_) => apply(bodies, side, impulse * sign, false),
+                Side::Capsule(k) => {
+                    if let Shape::Capsule(cap) = &mut bodies[k as usize].shape {
+                        cap.received += impulse * sign;
+                    }
                 }
+                _ => {}
             }
         }
         c.pushed += c.depth;
