@@ -22,10 +22,12 @@
 //! substep of the next step, after the integration and before the sweeps, so a particle the reset
 //! would carry into static geometry stops on the side it came from.
 //!
-//! Where the rest shape would run into static geometry (a cube crushed flat on the ground, its
-//! centre of mass a few centimetres up) it is moved out along the surfaces hit. Where it still
-//! runs into something (a blade through the body) the body is left as it is: resetting it
-//! against the blade left its springs stretched across it, and the energy rose by kilojoules. A
+//! Where the rest shape would run into static geometry the body is left as it is: a blade
+//! through the body, and a body crushed on the ground, whose low centre of mass puts its rest
+//! shape partly below the ground. Resetting against the blade left springs stretched across it
+//! and the energy rose by kilojoules; the goal shifted out of the statics gained 0.25-4.5 kJ;
+//! and lifted out of the ground under a load (three cubes of 57 kg on a game cube, implicit
+//! Euler) it lifted the load too, +3248 % against +2415 % without (docs/collisions.md). A
 //! body still collapsed after [`GIVE_UP`] is left alone until it recovers by itself (above
 //! [`RECOVERED`]). A
 //! body squashed in a heap (above 0.9 of its volume in the 200-cube pen) never comes near
@@ -236,8 +238,8 @@ impl ShapeGuard {
 
 impl World {
     /// Resets the collapsed soft bodies (see the module) whose rest shape fits: where the goal
-    /// would run into static geometry it is moved out along the surfaces it hit, and when that
-    /// still runs into something (a blade through the body) the body is left as it is.
+    /// would run into static geometry (a blade through the body, the ground under a crushed
+    /// one) the body is left as it is.
     pub(super) fn reshape_collapsed(&mut self) {
         for &i in &self.awake {
             let Shape::Deformable(d) = &mut self.bodies[i as usize].shape else {
