@@ -383,14 +383,9 @@ pub(crate) fn push_apart(
         // jelly, walking into one), like the resting impulses.
         let impulse = c.normal * (c.depth / (w * h));
         for (side, sign) in [(c.a, 1.0), (c.b, -1.0)] {
-            match side {
-                Side::Ball(_) => apply(bodies, side, impulse * sign, false),
-                Side::Capsule(k) => {
-                    if let Shape::Capsule(cap) = &mut bodies[k as usize].shape {
-                        cap.received += impulse * sign;
-                    }
-                }
-                _ => {}
+            // (`apply` gives the capsule's share to `received`.)
+            if matches!(side, Side::Ball(_) | Side::Capsule(_)) {
+                apply(bodies, side, impulse * sign, false);
             }
         }
         c.pushed += c.depth;
