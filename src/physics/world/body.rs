@@ -35,6 +35,10 @@ pub(crate) struct Deformable {
     pub tree_stale: bool,
     /// Fastest particle at the prediction (m/s), for bounding the motion left in the step.
     pub speed: f32,
+    /// How far the particles' predictions have moved since the body was made: the sum over
+    /// substeps of the farthest any one moved (metres; f64 so that differences stay exact).
+    /// No point of the surface moved farther between two substeps than the difference.
+    pub moved: f64,
     /// Contacts per particle in this substep (counted for [`super::StepStats`], then cleared).
     pub contact_count: Vec<u16>,
     /// Turns the body back when it collapses or turns inside out.
@@ -130,8 +134,9 @@ impl Body {
             Shape::Deformable(d) => {
                 let p = &d.mesh.particles;
                 let (mut lo, mut hi) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
-                let mut speed2 = 0.0f32;
-                // `World::mesh_mut` may have changed the particle count.
+                let (mut speed2, mut moved2) = (0.0f32, 0.0f32);
+                // `World::mesh_mut` may have changed the particle count (a new particle's move
+                // is counted from the origin: more than it moved, never less).
                 d.pred.resize(p.len(), Vec3::ZERO);
                 d.start.clear();
                 d.start.extend_from_slice(&p.pos);
@@ -141,7 +146,9 @@ impl Body {
                     let g = if w > 0.0 { gravity } else { Vec3::ZERO };
                     let v = *v + g * h;
                     speed2 = speed2.max(v.length_squared());
-                    *pred = *x + v * h;
+                    let next = *x + v * h;
+                    moved2 = moved2.max((next - *pred).length_squared());
+                    *pred = next;
                     lo = lo.min(*x).min(*pred);
                     hi = hi.max(*x).max(*pred);
                 }
@@ -149,6 +156,13 @@ impl Body {
                 self.radius = (hi - lo).length() * 0.5 + d.thickness + margin;
                 d.tree_stale = true;
                 d.speed = speed2.sqrt();
+                // A non-finite move counts as a long one: every clearance known runs out.
+                let step = moved2.sqrt();
+                d.moved += if step.is_finite() {
+                    f64::from(step)
+                } else {
+                    1e9
+                };
             }
             Shape::Ball(b) => {
                 b.start = b.pos;

@@ -12,6 +12,8 @@ mod debug;
 mod desc;
 mod geometry;
 mod narrow;
+#[cfg(test)]
+mod narrow_check;
 mod shape_guard;
 mod statics;
 mod sweep;
@@ -82,6 +84,9 @@ pub struct World {
     /// `candidate_particles` (`i`'s in `start..split`, `j`'s in `split..end`).
     candidates: Vec<step::PairCandidates>,
     candidate_particles: Vec<narrow::Candidate>,
+    /// The last step's, which carry over (see `World::carry_over`).
+    last_candidates: Vec<step::PairCandidates>,
+    last_candidate_particles: Vec<narrow::Candidate>,
     found: Vec<u32>,
     awake: Vec<u32>,
     stats: StepStats,
@@ -113,6 +118,8 @@ impl World {
             pairs: Vec::new(),
             candidates: Vec::new(),
             candidate_particles: Vec::new(),
+            last_candidates: Vec::new(),
+            last_candidate_particles: Vec::new(),
             found: Vec::new(),
             awake: Vec::new(),
             stats: StepStats::default(),
@@ -184,6 +191,8 @@ impl World {
         // particle and for a few pairs, so the step's buffers do not grow (and a page's wasm
         // memory with them) the first time bodies meet, seconds into play.
         grow_by(&mut self.candidate_particles, body.particle_count());
+        grow_by(&mut self.last_candidate_particles, body.particle_count());
+        grow_by(&mut self.last_candidates, 4);
         grow_by(&mut self.contacts, body.particle_count());
         grow_by(&mut self.candidates, 4);
         grow_by(&mut self.pairs, 4);
@@ -217,6 +226,7 @@ impl World {
             tree: tri_tree::TriTree::new(x, &desc.triangles),
             tree_stale: false,
             speed: 0.0,
+            moved: 0.0,
             contact_count: vec![0; n],
             guard: shape_guard::ShapeGuard::new(
                 desc.kind,

@@ -94,13 +94,16 @@ pub(crate) fn body_vs_statics(
 }
 
 /// A particle that may touch another body during this step, the triangle of that body it
-/// touched last (`NO_TRIANGLE` when none), and, when it touched none, how much closer it can come
-/// before it must be searched again (metres).
+/// touched last (`NO_TRIANGLE` when none), and, when it touched none, until when it is known
+/// clear: while the other body's surface has moved less than `clear_until - moved` (its
+/// [`Deformable::moved`]) minus the particle's own motion since `at`, it cannot have come within
+/// reach.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Candidate {
     pub particle: u32,
     pub triangle: [u32; 3],
-    pub clearance: f32,
+    pub clear_until: f64,
+    pub at: Vec3,
 }
 
 /// No triangle remembered.
@@ -214,8 +217,21 @@ pub(crate) fn candidates(
             out.push(Candidate {
                 particle: p as u32,
                 triangle: NO_TRIANGLE,
-                clearance: 0.0,
+                clear_until: f64::NEG_INFINITY,
+                at: x,
             });
+        }
+    }
+}
+
+/// Copies into `new` (one side of a pair's candidates) what each particle that was also in `old`
+/// knew: its triangle and how long it stays clear (both are in particle order).
+pub(crate) fn carry_over(new: &mut [Candidate], old: &[Candidate]) {
+    let mut old = old.iter().peekable();
+    for n in new {
+        while old.next_if(|o| o.particle < n.particle).is_some() {}
+        if let Some(o) = old.next_if(|o| o.particle == n.particle) {
+            *n = *o;
         }
     }
 }
@@ -235,8 +251,10 @@ fn side_of(body: &Body, index: u32) -> Side {
 /// Contacts persist: a particle whose closest point is still inside the face it touched in the
 /// last substep, within reach, keeps that face without a search (a resting heap re-finds almost
 /// every contact this way). A particle the search found clear of `j` by more than the reach is
-/// not searched again until the bodies' motion (`motion` per substep) could have closed the
-/// clearance. Only a particle that slid to the face's border or ran out of clearance searches.
+/// not searched again until its own motion and the farthest any particle of `j` moved since
+/// could have closed the clearance (what they moved, not the bound `motion` per substep: a
+/// jiggling heap moves a few times less than its fastest particle allows). Only a particle that
+/// slid to the face's border or ran out of clearance searches.
 fn particles_vs_surface(
     out: &mut Vec<Contact>,
     bodies: &[Body],
@@ -259,11 +277,8 @@ fn particles_vs_surface(
         let Some(&x) = di.pred.get(p as usize) else {
             continue;
         };
-        if c.triangle == NO_TRIANGLE {
-            c.clearance -= motion;
-            if c.clearance > 0.0 {
-                continue;
-            }
+        if c.triangle == NO_TRIANGLE && dj.moved + f64::from((x - c.at).length()) < c.clear_until {
+            continue;
         }
         let (still, last) = on_face(dj, c.triangle, x, gap);
         let tri = if still {
@@ -272,7 +287,8 @@ fn particles_vs_surface(
             match touch(dj, x, gap, slack, last) {
                 Touch::Contact(tri) => Some(tri),
                 Touch::Clear(clearance) => {
-                    c.clearance = clearance;
+                    c.clear_until = dj.moved + f64::from(clearance);
+                    c.at = x;
                     None
                 }
             }

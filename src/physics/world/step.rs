@@ -75,6 +75,11 @@ impl World {
         for k in 0..substeps {
             self.predict(h)?; // 1, 2
             if k == 0 {
+                std::mem::swap(&mut self.candidates, &mut self.last_candidates);
+                std::mem::swap(
+                    &mut self.candidate_particles,
+                    &mut self.last_candidate_particles,
+                );
                 self.candidates.clear();
                 self.candidate_particles.clear();
             }
@@ -251,6 +256,8 @@ impl World {
         }
         self.stats.contacts += self.contacts.len() as u64;
         self.count_contacts_per_particle();
+        #[cfg(test)]
+        super::narrow_check::after_find_contacts(self);
         Ok(())
     }
 
@@ -297,11 +304,39 @@ impl World {
                     split,
                     end: out.len() as u32,
                 };
+                self.carry_over(c);
                 self.candidates.insert(k, c);
                 self.stats.candidate_particles += u64::from(c.end - c.start);
                 c
             }
         }
+    }
+
+    /// Gives a pair's new candidates what the same particles knew at the end of the last step:
+    /// the triangle touched (checked before it is trusted, as between substeps) and how long they
+    /// stay clear. Without it every contact of a heap was searched again in each step's first
+    /// substep: a third of the searches.
+    fn carry_over(&mut self, c: PairCandidates) {
+        let Ok(k) = self
+            .last_candidates
+            .binary_search_by_key(&c.pair, |l| l.pair)
+        else {
+            return;
+        };
+        let last = self.last_candidates[k];
+        let (new, old) = (
+            &mut self.candidate_particles,
+            &self.last_candidate_particles,
+        );
+        let range = |a: u32, b: u32| a as usize..b as usize;
+        narrow::carry_over(
+            &mut new[range(c.start, c.split)],
+            &old[range(last.start, last.split)],
+        );
+        narrow::carry_over(
+            &mut new[range(c.split, c.end)],
+            &old[range(last.split, last.end)],
+        );
     }
 
     /// Stage 5 for every awake body; whether the contacts were pushed apart inside the spring

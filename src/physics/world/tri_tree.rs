@@ -98,11 +98,12 @@ impl TriTree {
             if n.count > 0 {
                 let leaf = n.first as usize..(n.first + n.count) as usize;
                 for (t, corners) in self.tris[leaf.clone()].iter().zip(&mut self.corners[leaf]) {
-                    *corners = t.map(|i| pos[i as usize]);
-                    for &x in corners.iter() {
-                        lo = lo.min(x);
-                        hi = hi.max(x);
-                    }
+                    // Corners in registers: min/max over a copied array read it back from the
+                    // stack before the stores had landed (a quarter of the refit's time).
+                    let (a, b, c) = (pos[t[0] as usize], pos[t[1] as usize], pos[t[2] as usize]);
+                    *corners = [a, b, c];
+                    lo = lo.min(a.min(b).min(c));
+                    hi = hi.max(a.max(b).max(c));
                 }
             } else {
                 for c in &self.nodes[n.first as usize..n.first as usize + 2] {
@@ -147,13 +148,11 @@ impl TriTree {
     /// Whether any triangle comes within `within` of `x`: stops at the first one found.
     pub fn any_within(&self, x: Vec3, within: f32) -> bool {
         let bound = within * within;
-        let mut stack = [(0u32, 0.0f32); STACK];
-        let mut top = usize::from(!self.nodes.is_empty());
-        while top > 0 {
-            top -= 1;
-            let n = self.nodes[stack[top].0 as usize];
+        let mut stack = NearStack::new(!self.nodes.is_empty());
+        while let Some((k, _)) = stack.pop() {
+            let n = self.nodes[k as usize];
             if n.count == 0 {
-                self.push_nearer_last(&mut stack, &mut top, n.first, x, bound);
+                self.push_nearer_last(&mut stack, n.first, x, bound);
                 continue;
             }
             let leaf = n.first as usize..(n.first + n.count) as usize;
@@ -182,17 +181,14 @@ impl TriTree {
         let mut bound = within * within;
         // A little slack keeps near-ties reachable for the facing rule.
         let slack = 1.0 + 1e-4;
-        let mut stack = [(0u32, 0.0f32); STACK];
-        let mut top = usize::from(!self.nodes.is_empty());
-        while top > 0 {
-            top -= 1;
-            let (k, gap2) = stack[top];
+        let mut stack = NearStack::new(!self.nodes.is_empty());
+        while let Some((k, gap2)) = stack.pop() {
             if gap2 > bound * slack {
                 continue;
             }
             let n = self.nodes[k as usize];
             if n.count == 0 {
-                self.push_nearer_last(&mut stack, &mut top, n.first, x, bound * slack);
+                self.push_nearer_last(&mut stack, n.first, x, bound * slack);
                 continue;
             }
             let leaf = n.first as usize..(n.first + n.count) as usize;
@@ -226,14 +222,7 @@ impl TriTree {
 
     /// Pushes the children of an inner node (side by side from `first`) that lie within
     /// `bound` (squared) of `x`, the nearer one last so that it is searched first.
-    fn push_nearer_last(
-        &self,
-        stack: &mut [(u32, f32); STACK],
-        top: &mut usize,
-        first: u32,
-        x: Vec3,
-        bound: f32,
-    ) {
+    fn push_nearer_last(&self, stack: &mut NearStack, first: u32, x: Vec3, bound: f32) {
         let gap2 = |k: u32| {
             let n = &self.nodes[k as usize];
             (n.lo - x).max(x - n.hi).max(Vec3::ZERO).length_squared()
@@ -244,12 +233,44 @@ impl TriTree {
         } else {
             ((first, g0), (first + 1, g1))
         };
-        for entry in [far, near] {
-            if entry.1 <= bound && *top < STACK {
-                stack[*top] = entry;
-                *top += 1;
+        for (k, gap2) in [far, near] {
+            if gap2 <= bound {
+                stack.push(k, gap2);
             }
         }
+    }
+}
+
+/// A nearest search's stack of nodes with their squared distance from the point. Nodes and
+/// distances sit in separate arrays: an (index, distance) pair written as two 4-byte stores and
+/// read back as one 8-byte load stalled the search on every pop.
+struct NearStack {
+    node: [u32; STACK],
+    gap2: [f32; STACK],
+    top: usize,
+}
+
+impl NearStack {
+    /// Holding the root (node 0, distance 0) when `root`.
+    fn new(root: bool) -> Self {
+        Self {
+            node: [0; STACK],
+            gap2: [0.0; STACK],
+            top: usize::from(root),
+        }
+    }
+
+    fn push(&mut self, node: u32, gap2: f32) {
+        if self.top < STACK {
+            self.node[self.top] = node;
+            self.gap2[self.top] = gap2;
+            self.top += 1;
+        }
+    }
+
+    fn pop(&mut self) -> Option<(u32, f32)> {
+        self.top = self.top.checked_sub(1)?;
+        Some((self.node[self.top], self.gap2[self.top]))
     }
 }
 
