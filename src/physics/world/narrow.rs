@@ -362,7 +362,7 @@ fn inside_soft(d: &Deformable, x: Vec3) -> bool {
 }
 
 /// Whether `x` is behind every face plane of a (convex-ish) closed surface.
-fn inside_closed(pos: &[Vec3], triangles: &[[u32; 3]], x: Vec3) -> bool {
+pub(super) fn inside_closed(pos: &[Vec3], triangles: &[[u32; 3]], x: Vec3) -> bool {
     triangles.iter().all(|t| {
         let [a, b, c] = t.map(|k| pos[k as usize]);
         (b - a).cross(c - a).dot(x - a) < 0.0

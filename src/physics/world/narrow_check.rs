@@ -10,6 +10,7 @@ use super::body::Shape;
 use super::contact::Side;
 use super::desc::DeformableKind;
 use super::geometry::closest_on_triangle;
+use super::narrow::inside_closed;
 use super::World;
 
 thread_local! {
@@ -59,10 +60,7 @@ pub(super) fn after_find_contacts(world: &World) {
                         x.distance(closest_on_triangle(x, a, b, c).0)
                     })
                     .fold(f32::INFINITY, f32::min);
-                let inside = dj.triangles.iter().all(|t| {
-                    let [a, b, c] = t.map(|k| dj.pred[k as usize]);
-                    (b - a).cross(c - a).dot(x - a) < 0.0
-                });
+                let inside = inside_closed(&dj.pred, &dj.triangles, x);
                 // A hair inside the reach: the search and this one round differently.
                 if !(inside || nearest < gap * (1.0 - 1e-3)) {
                     continue;
