@@ -135,7 +135,14 @@ pub(crate) fn evaluate(
                 (dir, dist) = (face, face.dot(p - q));
             }
             let rb = d.thickness;
-            if d.kind == DeformableKind::Soft && face.dot(p - v0) < 0.0 {
+            let behind = face.dot(p - v0) < 0.0;
+            // A ball touches a face from the front only: where the surface has folded under it,
+            // the nearest face can be turned away, and "behind it" pushed the ball into the body
+            // (a 14 m/s throw onto a 0.5 m cube tangled it and raised the energy by 132 %).
+            if behind && matches!(c.a, Side::Ball(_)) {
+                return false;
+            }
+            if d.kind == DeformableKind::Soft && behind {
                 // Behind the face: the particle is inside the other body's skin.
                 (-dir, ra + rb + dist)
             } else {
@@ -381,6 +388,13 @@ pub(crate) fn push_apart(
         // it pushed their momentum for free, and a 20 kg ball settling on a jelly cube raised
         // the energy by 68 %), and the kinematic capsule feels it as an impulse (standing on a
         // jelly, walking into one), like the resting impulses.
+        // Between two rigid sides (balls) it stays a pure correction, as it is without XPBD
+        // bodies in the world: four balls placed overlapping flew apart at 16 m/s (+893 %).
+        let soft = |s: Side| matches!(s, Side::Particle(..) | Side::Triangle(..));
+        if !(soft(c.a) || soft(c.b)) {
+            c.pushed += c.depth;
+            continue;
+        }
         let impulse = c.normal * (c.depth / (w * h));
         for (side, sign) in [(c.a, 1.0), (c.b, -1.0)] {
             // (`apply` gives the capsule's share to `received`.)

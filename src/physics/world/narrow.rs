@@ -148,12 +148,11 @@ pub(crate) fn pair(
             for p in 0..d.mesh.particles.len() as u32 {
                 push(out, bodies, statics, Side::Particle(i, p), other, reach);
             }
-            // The capsule's feet rest on a soft body's surface too: wider than the particle
-            // spacing, they would otherwise sink between the particles. (Not on cloth: its
-            // particles are close, and a kinematic foot through the thin sheet flips the normal.)
-            let soft = d.kind == DeformableKind::Soft;
-            if let (Side::Capsule(_), Some((feet, r)), true) =
-                (other, point_of(bodies, other, true), soft)
+            // A ball and the capsule's feet rest on a soft body's surface too: narrower than the
+            // particle spacing, they would otherwise sink between the particles (a 1 kg ball of
+            // 0.1 m went through a 1 m cube to the ground). Not on cloth: its particles are
+            // close, and a kinematic foot through the thin sheet flips the normal.
+            if let (DeformableKind::Soft, Some((feet, r))) = (d.kind, point_of(bodies, other, true))
             {
                 if let Some((_, tri)) = d.tree.nearest(feet, r + d.thickness + reach) {
                     push(

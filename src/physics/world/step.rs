@@ -504,15 +504,16 @@ pub(super) struct PairCandidates {
 }
 
 /// Fits the triangle trees a pair's narrow phase searches: both deformables of a pair that is
-/// not cloth against cloth, a soft body against the capsule.
+/// not cloth against cloth, a soft body against a ball or the capsule.
 fn fit_trees(bodies: &mut [Body], i: u32, j: u32) {
-    let soft_under_capsule = match (&bodies[i as usize].shape, &bodies[j as usize].shape) {
-        (Shape::Deformable(d), Shape::Capsule(_)) | (Shape::Capsule(_), Shape::Deformable(d)) => {
+    let soft_under_rigid = match (&bodies[i as usize].shape, &bodies[j as usize].shape) {
+        (Shape::Deformable(d), Shape::Capsule(_) | Shape::Ball(_))
+        | (Shape::Capsule(_) | Shape::Ball(_), Shape::Deformable(d)) => {
             d.kind == DeformableKind::Soft
         }
         _ => false,
     };
-    if !(soft_under_capsule || narrow::uses_candidates(bodies, (i, j))) {
+    if !(soft_under_rigid || narrow::uses_candidates(bodies, (i, j))) {
         return;
     }
     for k in [i, j] {

@@ -1,0 +1,218 @@
+//! Rigid balls on the game's jelly cubes: a ball narrower than the particle spacing rests on the
+//! faces instead of sinking between the particles, thrown and heavy balls never add energy, and
+//! balls placed overlapping one another separate without flying apart.
+
+mod common;
+
+use common::world::{jelly_cube_desc, world_with_ground};
+use glam::Vec3;
+use wobble::physics::world::{BodyHandle, Material, SphereDesc, World, WorldConfig};
+
+const DT: f32 = 1.0 / 60.0;
+
+/// Energy may rise by this fraction of the start from f32 rounding alone.
+const ENERGY_ROUNDING: f64 = 1e-5;
+
+/// The game's skin: the cube's centre is half its size plus this above the ground.
+const LIFT: f32 = 0.021;
+
+/// Balls of `radius` and `mass` above a game jelly cube of side `size` and `stiffness` resting on
+/// the ground: one over the middle of its top face, or four spread over it, `gap` above the
+/// face and moving at `velocity`.
+struct Drop {
+    size: f32,
+    stiffness: f32,
+    balls: usize,
+    radius: f32,
+    mass: f32,
+    gap: f32,
+    velocity: Vec3,
+}
+
+impl Drop {
+    fn resting(size: f32, stiffness: f32, balls: usize, radius: f32, mass: f32) -> Self {
+        Drop {
+            size,
+            stiffness,
+            balls,
+            radius,
+            mass,
+            gap: 0.06,
+            velocity: Vec3::ZERO,
+        }
+    }
+
+    /// The game's thrown ball (2 kg, 0.15 m, 14 m/s), thrown down and a little sideways.
+    fn thrown(size: f32, stiffness: f32, balls: usize) -> Self {
+        Drop {
+            size,
+            stiffness,
+            balls,
+            radius: 0.15,
+            mass: 2.0,
+            gap: 0.3,
+            velocity: Vec3::new(0.3, -1.0, 0.2).normalize() * 14.0,
+        }
+    }
+
+    fn top(&self) -> f32 {
+        self.size + LIFT
+    }
+
+    fn world(&self, spread: f32) -> (World, Vec<BodyHandle>) {
+        let mut world = world_with_ground(WorldConfig::default(), Material::DEFAULT);
+        let centre = Vec3::new(0.0, 0.5 * self.size + LIFT, 0.0);
+        let desc = jelly_cube_desc(self.size, centre, Vec3::ZERO, self.stiffness);
+        wobble::game::add_jelly(&mut world, &desc).expect("jelly");
+        let spots = if self.balls == 1 {
+            vec![Vec3::ZERO]
+        } else {
+            let s = spread;
+            vec![
+                Vec3::new(-s, 0.0, -s),
+                Vec3::new(s, 0.0, -s),
+                Vec3::new(-s, 0.0, s),
+                Vec3::new(s, 0.0, s),
+            ]
+        };
+        let y = self.top() + self.gap + self.radius;
+        let balls = spots
+            .into_iter()
+            .map(|s| {
+                world
+                    .add_sphere(&SphereDesc {
+                        position: s + Vec3::Y * y,
+                        velocity: self.velocity,
+                        radius: self.radius,
+                        mass: self.mass,
+                        material: Material::DEFAULT,
+                    })
+                    .expect("ball")
+            })
+            .collect();
+        (world, balls)
+    }
+
+    /// Most energy over 6 s relative to the start, and the lowest ball's bottom at the end.
+    fn run(&self) -> (f64, f32) {
+        // Four balls spread apart (a third of the cube's side, at least touching distance).
+        let (world, balls) = self.world((0.3 * self.size).max(1.05 * self.radius));
+        run(world, &balls, self.radius, 360)
+    }
+
+    fn name(&self) -> String {
+        format!(
+            "{} ball(s) of {} kg, {} m at {:.0} m/s on a {} m, {} N/m cube",
+            self.balls,
+            self.mass,
+            self.radius,
+            self.velocity.length(),
+            self.size,
+            self.stiffness
+        )
+    }
+}
+
+/// Steps `world`; the most energy relative to the start and the lowest ball bottom at the end.
+fn run(mut world: World, balls: &[BodyHandle], radius: f32, steps: u32) -> (f64, f32) {
+    let start = world.energy();
+    let mut most = start;
+    for _ in 0..steps {
+        world.step(DT).expect("step");
+        most = most.max(world.energy());
+    }
+    let lowest = balls
+        .iter()
+        .map(|&b| world.position_velocity(b).expect("ball").0.y - radius)
+        .fold(f32::MAX, f32::min);
+    ((most - start) / start.abs(), lowest)
+}
+
+#[test]
+fn a_ball_narrower_than_the_particle_spacing_rests_on_a_big_jelly() {
+    // A 1 m cube's particles are 0.33 m apart, a 2 m cube's 0.67 m: a 0.2 m ball met only the
+    // particles and sank half-way in (four of them to the ground); it rests on the faces now.
+    for (size, stiffness, balls) in [
+        (1.0, 300.0, 1),
+        (1.0, 1500.0, 1),
+        (2.0, 300.0, 1),
+        (2.0, 1500.0, 1),
+        (2.0, 300.0, 4),
+        (2.0, 1500.0, 4),
+    ] {
+        let drop = Drop::resting(size, stiffness, balls, 0.1, 1.0);
+        let (gain, bottom) = drop.run();
+        assert!(
+            bottom > drop.top() - 0.1,
+            "{}: a ball's bottom sank to {bottom:.3} m, the top face is at {:.3} m",
+            drop.name(),
+            drop.top()
+        );
+        assert!(
+            gain <= ENERGY_ROUNDING,
+            "{}: the energy rose by {:.3} %",
+            drop.name(),
+            100.0 * gain
+        );
+    }
+}
+
+#[test]
+fn thrown_and_heavy_balls_never_gain_energy_on_game_jellies() {
+    // The face contact is one-sided: where the surface folds under a fast ball, the nearest
+    // face can turn away from it, and pushing the ball "out" of its back drove it into the
+    // body (the game's throw onto a 0.5 m cube +124 %, four onto a 2 m cube +718 %).
+    let mut drops = vec![];
+    for size in [0.5, 1.0, 2.0] {
+        for stiffness in [300.0, 1500.0] {
+            drops.push(Drop::thrown(size, stiffness, 1));
+            drops.push(Drop::thrown(size, stiffness, 4));
+        }
+    }
+    // 20 kg balls sink into the soft cubes, crushing them. (A 20 kg ball of 0.1 m on a 1 m,
+    // 1500 N/m cube peaks 0.9 % above the start: the solve's lag at a 7:1 load, as in
+    // tests/world_resting.rs.)
+    drops.push(Drop::resting(0.5, 300.0, 1, 0.1, 20.0));
+    drops.push(Drop::resting(0.5, 1500.0, 4, 0.1, 20.0));
+    drops.push(Drop::resting(2.0, 1500.0, 1, 0.25, 20.0));
+    for drop in drops {
+        let (gain, _) = drop.run();
+        assert!(
+            gain <= ENERGY_ROUNDING,
+            "{}: the energy rose by {:.3} %",
+            drop.name(),
+            100.0 * gain
+        );
+    }
+}
+
+#[test]
+fn balls_placed_overlapping_separate_without_flying_apart() {
+    // Four 0.25 m balls 0.21 m apart over a jelly: the pushes that separate them counted as
+    // velocity, as they must for particles, and they flew apart at 16 m/s (+893 %).
+    let drop = Drop::resting(0.5, 1500.0, 4, 0.25, 1.0);
+    let (world, balls) = drop.world(0.105);
+    let (gain, _) = run(world, &balls, drop.radius, 360);
+    assert!(
+        gain <= ENERGY_ROUNDING,
+        "overlapping balls: the energy rose by {:.3} %",
+        100.0 * gain
+    );
+    let (mut world, balls) = drop.world(0.105);
+    for _ in 0..30 {
+        world.step(DT).expect("step");
+    }
+    let at: Vec<Vec3> = balls
+        .iter()
+        .map(|&b| world.position_velocity(b).expect("ball").0)
+        .collect();
+    for (i, a) in at.iter().enumerate() {
+        for b in &at[i + 1..] {
+            let apart = (*a - *b).length();
+            assert!(
+                apart > 2.0 * drop.radius - 0.01,
+                "balls still overlap after 0.5 s: centres {apart:.3} m apart"
+            );
+        }
+    }
+}
