@@ -126,6 +126,25 @@ impl SpringMesh {
         potential_energy(&self.springs, &self.kinds, &self.particles.pos)
     }
 
+    /// The largest `k (w_a + w_b)` over the springs (1/s^2): XPBD at substep h holds energy under
+    /// impacts while `h^2` times this stays small. Springs with a non-finite stiffness are left
+    /// out (validation reports them).
+    pub fn stiffest_rate(&self) -> f32 {
+        let w = &self.particles.inv_mass;
+        let mut rate = 0.0f32;
+        for (&[a, b], &kind) in self.springs.ends.iter().zip(&self.springs.kind) {
+            let k = self.kinds.get(kind as usize).map_or(0.0, |k| k.stiffness);
+            let (wa, wb) = (w.get(a as usize), w.get(b as usize));
+            if let (Some(wa), Some(wb)) = (wa, wb) {
+                let r = k * (wa + wb);
+                if r.is_finite() {
+                    rate = rate.max(r);
+                }
+            }
+        }
+        rate
+    }
+
     /// Total mechanical energy in joules: kinetic + elastic + gravitational (free particles only,
     /// height measured from the origin along `-gravity`).
     pub fn energy(&self, env: &Environment) -> f64 {

@@ -221,6 +221,10 @@ pub struct WorldConfig {
     pub sleep_time: Option<f32>,
     /// Bounds and depth of the broad phase's loose quadtree.
     pub quadtree: QuadtreeDesc,
+    /// Most substeps a step may take with XPBD: while a stiff soft body is awake, a step uses
+    /// more than `step.substeps` until its stiffest spring is within the stable ratio (see
+    /// [`super::World::step`]), up to this. At or below `step.substeps` nothing is raised.
+    pub max_substeps: u32,
 }
 
 impl Default for WorldConfig {
@@ -234,6 +238,7 @@ impl Default for WorldConfig {
             sleep_speed: 0.02,
             sleep_time: Some(0.5),
             quadtree: QuadtreeDesc::default(),
+            max_substeps: 32,
         }
     }
 }

@@ -521,6 +521,13 @@ fn cast(statics: &[StaticCollider], from: Vec3, to: Vec3) -> Option<(f32, Vec3)>
 /// Rejects configurations the step cannot run with.
 fn validate(config: &WorldConfig) -> Result<(), WorldError> {
     config.step.validate()?;
+    if !(1..=crate::physics::integrate::MAX_SUBSTEPS).contains(&config.max_substeps) {
+        return Err(WorldError::invalid(
+            "max_substeps",
+            config.max_substeps as f32,
+            "between 1 and 1000",
+        ));
+    }
     if config.collision_iterations == 0 || config.resting_iterations == 0 {
         return Err(WorldError::InvalidDesc {
             what: "collision and resting iterations must be >= 1",

@@ -6,12 +6,15 @@ use super::desc::{DeformableKind, StepStats, WorldError};
 use super::sweep::{sweep_features, sweep_particles};
 use super::{ball, narrow, BodyHandle, Divergence, World};
 use crate::physics::integrate::check_state;
-use crate::physics::integrate::Stepper;
+use crate::physics::integrate::{Integrator, Stepper};
 use crate::physics::{PhysicsError, SpringMesh, StepConfig};
 use glam::Vec3;
 
 impl World {
-    /// Advances the world by `dt` seconds in `config.step.substeps` substeps. Each substep:
+    /// Advances the world by `dt` seconds in `config.step.substeps` substeps, or more with XPBD
+    /// while a stiff soft body is awake: enough that `k h^2 (w_a + w_b)` of its stiffest spring
+    /// stays within [`STIFF_RATIO`], up to `config.max_substeps` (see [`StepStats::substeps`]).
+    /// Each substep:
     ///
     /// 1. **Forces**: gravity and drag are taken from the state at the start of the substep (the
     ///    springs' forces are evaluated from that same state by the integrator in stage 5).
@@ -55,7 +58,7 @@ impl World {
             return Err(WorldError::invalid("dt", dt, "finite, > 0 and <= 1 second"));
         }
         self.steps = self.steps.wrapping_add(1);
-        let substeps = self.config.step.substeps;
+        let substeps = self.substeps_for(dt);
         let h = dt / substeps as f32;
         self.prepare_awake(h)?;
         self.stats = StepStats {
@@ -100,6 +103,34 @@ impl World {
         self.check_collapsed(dt);
         self.update_sleep(dt);
         Ok(())
+    }
+
+    /// The substeps of a step of `dt`: the configured count, raised for the stiffest awake soft
+    /// body (XPBD only; cloth, stiff by design and light, would slow every scene that has one).
+    fn substeps_for(&self, dt: f32) -> u32 {
+        let base = self.config.step.substeps;
+        let most = self.config.max_substeps;
+        if most <= base || self.config.step.integrator != Integrator::Xpbd {
+            return base;
+        }
+        let rate = self
+            .bodies
+            .iter()
+            .filter(|b| !b.asleep)
+            .filter_map(|b| match &b.shape {
+                Shape::Deformable(d) if d.kind == DeformableKind::Soft => {
+                    Some(d.mesh.stiffest_rate())
+                }
+                _ => None,
+            })
+            .fold(0.0f32, f32::max);
+        let needed = (dt * (rate / STIFF_RATIO).sqrt()).ceil();
+        if needed <= base as f32 {
+            base
+        } else {
+            // (Also when `needed` is huge: the cast saturates.)
+            (needed as u32).min(most)
+        }
     }
 
     /// Validates every awake deformable before anything moves, so an edited mesh fails the step
@@ -195,7 +226,7 @@ impl World {
                     // Only something moving wakes a sleeper; a calm neighbour leans on it, and
                     // so does one wobbling in place (measured over its calm window).
                     let towards = (other.centre - centre).normalize_or_zero();
-                    let dt = h * self.config.step.substeps as f32;
+                    let dt = h * self.stats.substeps as f32;
                     let v = self.bodies[i as usize].sustained_velocity(dt);
                     let approach = v.dot(towards);
                     // The player's capsule wakes what it touches: a sleeper cannot carry it.
@@ -484,6 +515,11 @@ impl World {
         }
     }
 }
+
+/// The largest `k h^2 (w_a + w_b)` a soft body's spring may have in a substep. Measured with
+/// the game's thrown ball (2 kg, 14 m/s) on a 1 m game cube at 8 substeps: 0 % gain at 5000 N/m
+/// (0.87), +25 % at 10000 (1.74); at 30000 N/m +2.7 % at 16 substeps (1.30), 0 at 32 (0.33).
+pub(crate) const STIFF_RATIO: f32 = 0.8;
 
 /// An awake body wakes a sleeper it reaches when its mean velocity exceeds this many times
 /// `sleep_speed`: a heap's settling creep (a few cm/s) leans on sleepers, a push, a fall or a
