@@ -100,6 +100,15 @@ impl Drop {
         run(world, &balls, self.radius, 360)
     }
 
+    fn assert_no_gain(&self, gain: f64) {
+        assert!(
+            gain <= ENERGY_ROUNDING,
+            "{}: the energy rose by {:.3} %",
+            self.name(),
+            100.0 * gain
+        );
+    }
+
     fn name(&self) -> String {
         format!(
             "{} ball(s) of {} kg, {} m at {:.0} m/s on a {} m, {} N/m cube",
@@ -148,12 +157,7 @@ fn a_ball_narrower_than_the_particle_spacing_rests_on_a_big_jelly() {
             drop.name(),
             drop.top()
         );
-        assert!(
-            gain <= ENERGY_ROUNDING,
-            "{}: the energy rose by {:.3} %",
-            drop.name(),
-            100.0 * gain
-        );
+        drop.assert_no_gain(gain);
     }
 }
 
@@ -169,20 +173,15 @@ fn thrown_and_heavy_balls_never_gain_energy_on_game_jellies() {
             drops.push(Drop::thrown(size, stiffness, 4));
         }
     }
-    // 20 kg balls sink into the soft cubes, crushing them. (A 20 kg ball of 0.1 m on a 1 m,
-    // 1500 N/m cube peaks 0.9 % above the start: the solve's lag at a 7:1 load, as in
-    // tests/world_resting.rs.)
+    // 20 kg balls crush the 0.5 m cubes and rest on the 2 m one. (Four 20 kg balls of 0.25 m
+    // on a 0.5 m, 1500 N/m cube peak 0.15 % above the start: the solve's lag at a heavy load,
+    // as in tests/world_resting.rs.)
     drops.push(Drop::resting(0.5, 300.0, 1, 0.1, 20.0));
     drops.push(Drop::resting(0.5, 1500.0, 4, 0.1, 20.0));
     drops.push(Drop::resting(2.0, 1500.0, 1, 0.25, 20.0));
     for drop in drops {
         let (gain, _) = drop.run();
-        assert!(
-            gain <= ENERGY_ROUNDING,
-            "{}: the energy rose by {:.3} %",
-            drop.name(),
-            100.0 * gain
-        );
+        drop.assert_no_gain(gain);
     }
 }
 
