@@ -273,6 +273,37 @@ fn plane_and_config_reject_nonsense() {
     assert!(World::new(off).is_ok(), "sleeping off needs no speed");
 }
 
+#[test]
+fn bodies_with_nan_velocities_or_a_negative_size_are_refused_by_name() {
+    // Before, the broad phase reported a non-finite centre and blamed the position, and a
+    // jelly of size -1 failed on a `scale` of -0.5 the user never set.
+    let mut world = World::new(WorldConfig::default()).expect("world");
+    for velocity in [Vec3::NAN, Vec3::INFINITY] {
+        let ball = SphereDesc {
+            position: Vec3::Y,
+            velocity,
+            radius: 0.1,
+            mass: 1.0,
+            material: Material::DEFAULT,
+        };
+        let err = world.add_sphere(&ball).expect_err("refused").to_string();
+        assert!(err.contains("velocity"), "{err}");
+        let mut cube = soft_cube(0.5, Vec3::Y, 0.01, Material::DEFAULT);
+        cube.mesh.particles.vel[3] = velocity;
+        let err = world.add_deformable(cube).expect_err("refused").to_string();
+        assert!(
+            err.contains("particle 3") && err.contains("velocity"),
+            "{err}"
+        );
+    }
+    let jelly = common::world::jelly_cube_desc(-1.0, Vec3::Y, Vec3::ZERO, 1500.0);
+    let err = wobble::game::add_jelly(&mut world, &jelly)
+        .expect_err("refused")
+        .to_string();
+    assert!(err.contains("size") && err.contains("-1"), "{err}");
+    assert_eq!(world.body_count(), 0);
+}
+
 /// A soft cube resting on a 20 degree ramp (a static triangle mesh slab): how far it moves in 3 s.
 fn slide_on_ramp(friction: f32) -> f32 {
     let material = Material {

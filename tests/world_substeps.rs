@@ -143,6 +143,18 @@ fn substeps_rise_with_stiffness_only_as_far_as_needed() {
         "substeps {k30} at 30000 N/m and {k60} at 60000 N/m"
     );
     assert_eq!(most(1e6, config), config.max_substeps);
+    // The stats say when the cap held a step back.
+    let mut world = world_with_ground(config, Material::DEFAULT);
+    let desc = jelly_cube_desc(0.5, Vec3::new(0.0, 1.0, 0.0), Vec3::ZERO, 1e6);
+    wobble::game::add_jelly(&mut world, &desc).expect("jelly");
+    world.step(DT).expect("step");
+    let stats = world.stats();
+    assert!(
+        stats.substeps_wanted > stats.substeps,
+        "wanted {} ran {}",
+        stats.substeps_wanted,
+        stats.substeps
+    );
     assert_eq!(most(1e6, fixed()), config.step.substeps);
     // Asleep, a stiff body raises nothing.
     let mut world = world_with_ground(config, Material::DEFAULT);

@@ -151,6 +151,14 @@ fn build_jelly(
     (positions, indices): (&[Vec3], &[u32]),
     scale: f32,
 ) -> Result<Deformable, WorldError> {
+    // Checked before it becomes the builder's `scale` (half the size), which the user never set.
+    if !(desc.size.is_finite() && desc.size > 0.0) {
+        return Err(WorldError::invalid(
+            "size",
+            desc.size,
+            "finite and > 0 metres",
+        ));
+    }
     let k = desc.stiffness;
     let mut body = build_soft_body(
         positions,

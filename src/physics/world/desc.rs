@@ -248,6 +248,9 @@ impl Default for WorldConfig {
 pub struct StepStats {
     /// Substeps run.
     pub substeps: u32,
+    /// Substeps the stiffest awake soft body wanted (see [`WorldConfig::max_substeps`]): above
+    /// `substeps` when the cap held the step back, and stiff bodies may gain energy.
+    pub substeps_wanted: u32,
     /// Bodies awake at the start of the step.
     pub bodies_awake: u32,
     /// Bodies asleep at the start of the step (they cost nothing).

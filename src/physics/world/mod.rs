@@ -33,7 +33,7 @@ use contact::Contact;
 use statics::{Static, StaticCollider, TriMesh};
 
 use crate::physics::quadtree::Quadtree;
-use crate::physics::{SpringMesh, StepConfig, Stepper};
+use crate::physics::{PhysicsError, SpringMesh, StepConfig, Stepper};
 
 /// Typed handle of a dynamic body in one [`World`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -204,6 +204,20 @@ impl World {
     /// Adds a soft body or cloth.
     pub fn add_deformable(&mut self, desc: DeformableDesc) -> Result<BodyHandle, WorldError> {
         desc.mesh.validate()?;
+        let p = &desc.mesh.particles;
+        // Checked here, or the broad phase reports a non-finite centre and blames the position.
+        if let Some(i) = p
+            .pos
+            .iter()
+            .zip(&p.vel)
+            .position(|(x, v)| !(x.is_finite() && v.is_finite()))
+        {
+            return Err(PhysicsError::InvalidParticle {
+                particle: i as u32,
+                what: "position or velocity is NaN or infinite",
+            }
+            .into());
+        }
         let n = desc.mesh.particles.len();
         if n == 0 || desc.triangles.iter().flatten().any(|&i| i as usize >= n) {
             return Err(WorldError::InvalidDesc {
@@ -253,6 +267,11 @@ impl World {
         if !(d.radius.is_finite() && d.radius > 0.0 && d.mass.is_finite() && d.mass > 0.0) {
             return Err(WorldError::InvalidDesc {
                 what: "sphere radius and mass must be finite and > 0",
+            });
+        }
+        if !(d.position.is_finite() && d.velocity.is_finite()) {
+            return Err(WorldError::InvalidDesc {
+                what: "sphere position and velocity must be finite",
             });
         }
         let ball = Ball {

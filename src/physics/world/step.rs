@@ -13,7 +13,8 @@ use glam::Vec3;
 impl World {
     /// Advances the world by `dt` seconds in `config.step.substeps` substeps, or more with XPBD
     /// while a stiff soft body is awake: enough that `k h^2 (w_a + w_b)` of its stiffest spring
-    /// stays within [`STIFF_RATIO`], up to `config.max_substeps` (see [`StepStats::substeps`]).
+    /// stays within 0.8, up to `config.max_substeps` (see [`StepStats::substeps`] and
+    /// [`StepStats::substeps_wanted`]).
     /// Each substep:
     ///
     /// 1. **Forces**: gravity and drag are taken from the state at the start of the substep (the
@@ -58,11 +59,12 @@ impl World {
             return Err(WorldError::invalid("dt", dt, "finite, > 0 and <= 1 second"));
         }
         self.steps = self.steps.wrapping_add(1);
-        let substeps = self.substeps_for(dt);
+        let (substeps, substeps_wanted) = self.substeps_for(dt);
         let h = dt / substeps as f32;
         self.prepare_awake(h)?;
         self.stats = StepStats {
             substeps,
+            substeps_wanted,
             ..StepStats::default()
         };
         for b in &mut self.bodies {
@@ -105,13 +107,14 @@ impl World {
         Ok(())
     }
 
-    /// The substeps of a step of `dt`: the configured count, raised for the stiffest awake soft
-    /// body (XPBD only; cloth, stiff by design and light, would slow every scene that has one).
-    fn substeps_for(&self, dt: f32) -> u32 {
+    /// The substeps of a step of `dt` and those wanted: the configured count, raised for the
+    /// stiffest awake soft body (XPBD only; cloth, stiff by design and light, would slow every
+    /// scene that has one) up to `max_substeps`.
+    fn substeps_for(&self, dt: f32) -> (u32, u32) {
         let base = self.config.step.substeps;
         let most = self.config.max_substeps;
         if most <= base || self.config.step.integrator != Integrator::Xpbd {
-            return base;
+            return (base, base);
         }
         let rate = self
             .bodies
@@ -126,10 +129,11 @@ impl World {
             .fold(0.0f32, f32::max);
         let needed = (dt * (rate / STIFF_RATIO).sqrt()).ceil();
         if needed <= base as f32 {
-            base
+            (base, base)
         } else {
-            // (Also when `needed` is huge: the cast saturates.)
-            (needed as u32).min(most)
+            // (The cast saturates when `needed` is huge.)
+            let wanted = needed as u32;
+            (wanted.min(most), wanted)
         }
     }
 
