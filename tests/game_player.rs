@@ -280,3 +280,38 @@ fn a_tilted_box_is_a_ramp_up_onto_a_box() {
         "ended at {end:?}, not on the box"
     );
 }
+
+#[test]
+fn a_ball_thrown_point_blank_at_a_jelly_starts_outside_it() {
+    // A 2 m jelly 0.1 m in front of the capsule: the throw's start, 0.3 m past the capsule,
+    // was inside it (a ball placed inside a jelly is pushed out with energy: up to +428 %).
+    let mut g = game(
+        r#""ground": { "half_size": 12, "color": [0.5, 0.6, 0.4], "tile": 1 },
+           "jellies": [ { "shape": "cube", "centre": [0, 1.02, -1.42], "size": 2.0,
+                          "color": [0.3, 0.8, 0.4], "stiffness": 1500 } ]"#,
+    );
+    hold(&mut g, InputState::default(), 120);
+    let throw = InputState {
+        throw: true,
+        ..InputState::default()
+    };
+    // (Before the step: in one step the ball flies 12 cm.)
+    g.update(&throw);
+    let ball = g.balls.last().expect("thrown ball").handle;
+    let (from, _) = g.world.position_velocity(ball).expect("ball");
+    g.step(DT);
+    assert!(
+        !g.world.sphere_touches_soft_body(from, 0.15),
+        "the ball started at {from} inside the jelly"
+    );
+    let start = g.world.energy();
+    let mut most = start;
+    for _ in 0..240 {
+        hold(&mut g, InputState::default(), 1);
+        most = most.max(g.world.energy());
+    }
+    assert!(
+        most <= start * (1.0 + 1e-5),
+        "the point-blank throw raised the energy from {start:.1} J to {most:.1} J"
+    );
+}

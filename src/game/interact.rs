@@ -174,6 +174,12 @@ pub fn throw(
     material: Material,
 ) -> Result<(), WorldError> {
     let velocity = dir * THROWN_SPEED + carry;
+    // Clear of jellies: a ball placed inside one is pushed out with energy (pressed against a
+    // jelly and looking at it, the player's throw started inside it).
+    let from = (0..=10)
+        .map(|k| from - dir * (0.05 * k as f32))
+        .find(|&p| !world.sphere_touches_soft_body(p, THROWN_RADIUS))
+        .unwrap_or(from);
     if thrown.len() >= MAX_THROWN {
         let oldest = thrown.remove(0);
         world.set_ball(oldest, from, velocity)?;

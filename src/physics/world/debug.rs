@@ -1,10 +1,13 @@
-//! Read-only views of the world's internals for debug overlays: the last substep's contacts
-//! and the broad phase's cells.
+//! Read-only views of the world's internals for debug overlays (the last substep's contacts
+//! and the broad phase's cells) and queries (energy, points, ground height, free space).
 
 use glam::{Vec2, Vec3};
 
 use super::body::Shape;
 use super::contact::point_of;
+use super::desc::DeformableKind;
+use super::geometry::closest_on_triangle;
+use super::narrow::inside_closed;
 use super::statics::Static;
 use super::World;
 
@@ -69,6 +72,27 @@ impl World {
 }
 
 impl World {
+    /// Whether a ball of `radius` at `p` would touch a soft body: its surface within the body's
+    /// skin of a surface triangle, or its centre inside a (convex) body. The game keeps a thrown
+    /// ball clear of jellies with it: one placed inside is pushed out with energy.
+    pub fn sphere_touches_soft_body(&self, p: Vec3, radius: f32) -> bool {
+        self.bodies.iter().any(|b| {
+            let Shape::Deformable(d) = &b.shape else {
+                return false;
+            };
+            let reach = radius + d.thickness;
+            if d.kind != DeformableKind::Soft || b.centre.distance(p) > b.radius + reach {
+                return false;
+            }
+            let x = &d.mesh.particles.pos;
+            inside_closed(x, &d.triangles, p)
+                || d.triangles.iter().any(|t| {
+                    let [a, b, c] = t.map(|k| x[k as usize]);
+                    closest_on_triangle(p, a, b, c).0.distance_squared(p) <= reach * reach
+                })
+        })
+    }
+
     /// The height of the ground under (x, z): the highest heightfield or upward-facing plane
     /// there, None when the world has neither. Boxes, spheres and meshes are not ground.
     pub fn ground_height(&self, x: f32, z: f32) -> Option<f32> {
