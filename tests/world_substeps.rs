@@ -156,6 +156,23 @@ fn substeps_rise_with_stiffness_only_as_far_as_needed() {
         stats.substeps
     );
     assert_eq!(most(1e6, fixed()), config.step.substeps);
+    // A stiffness edited through `mesh_mut` counts from the next step.
+    let mut world = world_with_ground(config, Material::DEFAULT);
+    let desc = jelly_cube_desc(0.5, Vec3::new(0.0, 1.0, 0.0), Vec3::ZERO, 1500.0);
+    let h = wobble::game::add_jelly(&mut world, &desc)
+        .expect("jelly")
+        .handle;
+    world.step(DT).expect("step");
+    assert_eq!(world.stats().substeps, config.step.substeps);
+    let mesh = world.mesh_mut(h).expect("mesh");
+    for k in 0..mesh.kinds.len() {
+        let mut params = mesh.kinds[k];
+        params.stiffness = 30000.0;
+        let kind = wobble::physics::SpringKind(k as _);
+        mesh.set_kind(kind, params).expect("kind");
+    }
+    world.step(DT).expect("step");
+    assert_eq!(world.stats().substeps, k30);
     // Asleep, a stiff body raises nothing.
     let mut world = world_with_ground(config, Material::DEFAULT);
     let desc = jelly_cube_desc(0.5, Vec3::new(0.0, 1.0, 0.0), Vec3::ZERO, 1e6);

@@ -31,6 +31,14 @@ pub struct Particles {
 }
 
 impl Particles {
+    /// The first particle whose position or velocity is NaN or infinite.
+    pub fn first_non_finite(&self) -> Option<usize> {
+        self.pos
+            .iter()
+            .zip(&self.vel)
+            .position(|(x, v)| !(x.is_finite() && v.is_finite()))
+    }
+
     /// An empty set.
     pub fn new() -> Self {
         Self::default()

@@ -395,12 +395,7 @@ impl Stepper {
                 what: "inverse mass is negative, not finite or above 1e6 (a mass below 1e-6 kg)",
             });
         }
-        if let Some(particle) = p
-            .pos
-            .iter()
-            .zip(&p.vel)
-            .position(|(x, v)| !(x.is_finite() && v.is_finite()))
-        {
+        if let Some(particle) = p.first_non_finite() {
             return Err(PhysicsError::InvalidParticle {
                 particle: particle as u32,
                 what: "position or velocity is NaN or infinite before the step",

@@ -43,6 +43,8 @@ pub(crate) struct Deformable {
     pub contact_count: Vec<u16>,
     /// Turns the body back when it collapses or turns inside out.
     pub guard: ShapeGuard,
+    /// The mesh's [`SpringMesh::stiffest_rate`], None until found again after an edit.
+    pub stiffest_rate: Option<f32>,
 }
 
 impl Deformable {

@@ -204,14 +204,8 @@ impl World {
     /// Adds a soft body or cloth.
     pub fn add_deformable(&mut self, desc: DeformableDesc) -> Result<BodyHandle, WorldError> {
         desc.mesh.validate()?;
-        let p = &desc.mesh.particles;
         // Checked here, or the broad phase reports a non-finite centre and blames the position.
-        if let Some(i) = p
-            .pos
-            .iter()
-            .zip(&p.vel)
-            .position(|(x, v)| !(x.is_finite() && v.is_finite()))
-        {
+        if let Some(i) = desc.mesh.particles.first_non_finite() {
             return Err(PhysicsError::InvalidParticle {
                 particle: i as u32,
                 what: "position or velocity is NaN or infinite",
@@ -239,6 +233,7 @@ impl World {
         let shape = Shape::Deformable(Box::new(Deformable {
             tree: tri_tree::TriTree::new(x, &desc.triangles),
             tree_stale: false,
+            stiffest_rate: None,
             speed: 0.0,
             moved: 0.0,
             contact_count: vec![0; n],
@@ -386,7 +381,11 @@ impl World {
         let b = self.body_mut(h)?;
         (b.asleep, b.calm) = (false, 0.0);
         match &mut b.shape {
-            Shape::Deformable(d) => Ok(&mut d.mesh),
+            Shape::Deformable(d) => {
+                // Springs or masses may change.
+                d.stiffest_rate = None;
+                Ok(&mut d.mesh)
+            }
             _ => Err(WorldError::WrongBodyKind {
                 expected: "a soft body or cloth",
             }),

@@ -110,20 +110,22 @@ impl World {
     /// The substeps of a step of `dt` and those wanted: the configured count, raised for the
     /// stiffest awake soft body (XPBD only; cloth, stiff by design and light, would slow every
     /// scene that has one) up to `max_substeps`.
-    fn substeps_for(&self, dt: f32) -> (u32, u32) {
+    fn substeps_for(&mut self, dt: f32) -> (u32, u32) {
         let base = self.config.step.substeps;
         let most = self.config.max_substeps;
         if most <= base || self.config.step.integrator != Integrator::Xpbd {
             return (base, base);
         }
+        // Found once per edit, not per step: a pass over every awake body's springs.
         let rate = self
             .bodies
-            .iter()
+            .iter_mut()
             .filter(|b| !b.asleep)
-            .filter_map(|b| match &b.shape {
-                Shape::Deformable(d) if d.kind == DeformableKind::Soft => {
-                    Some(d.mesh.stiffest_rate())
-                }
+            .filter_map(|b| match &mut b.shape {
+                Shape::Deformable(d) if d.kind == DeformableKind::Soft => Some(
+                    *d.stiffest_rate
+                        .get_or_insert_with(|| d.mesh.stiffest_rate()),
+                ),
                 _ => None,
             })
             .fold(0.0f32, f32::max);
