@@ -1,6 +1,7 @@
 //! Rigid balls on the game's jelly cubes: a ball narrower than the particle spacing rests on the
 //! faces instead of sinking between the particles, thrown and heavy balls never add energy, and
-//! balls placed overlapping one another separate without flying apart.
+//! balls placed overlapping one another separate without flying apart, and a ball placed inside a
+//! jelly is not flung out.
 
 mod common;
 
@@ -214,4 +215,69 @@ fn balls_placed_overlapping_separate_without_flying_apart() {
             );
         }
     }
+}
+
+#[test]
+fn a_ball_placed_inside_a_jelly_is_not_flung_out() {
+    // The game's ball (2 kg, 0.15 m) placed with its centre inside a 0.5 m cube, through the API.
+    // Pushed out at once inside the spring solve, where a push is velocity, it left at 3 m/s and
+    // the energy rose by 150 %; the old overlap now goes at `depenetration_speed`. What is left
+    // is the jelly's springs making room for the ball, which stays embedded near the top
+    // (+23 %): an overlap placed by hand has no energy-free way out.
+    let drop = Drop {
+        gap: -0.32,
+        ..Drop::thrown(0.5, 1500.0, 1)
+    };
+    let drop = Drop {
+        velocity: Vec3::ZERO,
+        ..drop
+    };
+    let (mut world, balls) = drop.world(0.0);
+    let start = world.energy();
+    let (mut most, mut fastest) = (start, 0.0f32);
+    for _ in 0..180 {
+        world.step(DT).expect("step");
+        most = most.max(world.energy());
+        fastest = fastest.max(world.position_velocity(balls[0]).expect("ball").1.length());
+    }
+    let limit = world.config().depenetration_speed;
+    assert!(
+        fastest < 2.0 * limit,
+        "the ball left the jelly at {fastest:.2} m/s (pushed out at {limit} m/s)"
+    );
+    let gain = (most - start) / start;
+    assert!(gain < 0.3, "the energy rose by {:.1} %", 100.0 * gain);
+}
+
+#[test]
+fn a_depenetration_speed_that_is_not_positive_is_refused() {
+    for bad in [0.0, -1.0, f32::NAN] {
+        let config = WorldConfig {
+            depenetration_speed: bad,
+            ..WorldConfig::default()
+        };
+        let Err(err) = World::new(config) else {
+            panic!("depenetration_speed {bad} accepted");
+        };
+        let err = err.to_string();
+        assert!(err.contains("depenetration_speed"), "{bad}: {err}");
+    }
+    let config = WorldConfig {
+        depenetration_speed: f32::INFINITY,
+        ..WorldConfig::default()
+    };
+    assert!(World::new(config).is_ok(), "infinity (no limit) refused");
+}
+
+#[test]
+fn a_jelly_placed_deep_in_another_separates_without_a_jump() {
+    // Two game cubes of 0.5 m, the upper placed 0.25 m into the lower: pushed apart at once,
+    // the energy rose by 44 %; eased apart, by 9 % (again the springs making room).
+    let mut world = world_with_ground(WorldConfig::default(), Material::DEFAULT);
+    for (x, y) in [(0.0, 0.5 * 0.5 + LIFT), (0.05, 0.771)] {
+        let desc = jelly_cube_desc(0.5, Vec3::new(x, y, 0.0), Vec3::ZERO, 1500.0);
+        wobble::game::add_jelly(&mut world, &desc).expect("jelly");
+    }
+    let (gain, _) = run(world, &[], 0.0, 180);
+    assert!(gain < 0.15, "the energy rose by {:.1} %", 100.0 * gain);
 }

@@ -367,12 +367,14 @@ fn push_out(bodies: &mut [Body], c: &Contact, w: f32) {
 /// Inside the spring solve (between its sweeps): pushes apart whatever overlaps, split by
 /// inverse mass (the solve counts the push in the substep's motion), so springs and contacts
 /// settle together instead of the resting contacts undoing, after the solve, what the springs
-/// let in.
+/// let in. Between two moving bodies, an overlap older than the substep goes back by at most
+/// `old_limit` per substep (see [`depenetration`]).
 pub(crate) fn push_apart(
     contacts: &mut [Contact],
     bodies: &mut [Body],
     statics: &[StaticCollider],
     h: f32,
+    old_limit: f32,
 ) {
     for c in contacts.iter_mut() {
         if !evaluate(c, bodies, statics, false, 0.0) || c.depth <= 0.0 {
@@ -380,6 +382,10 @@ pub(crate) fn push_apart(
         }
         let w = inv_mass(bodies, c.a) + inv_mass(bodies, c.b);
         if w <= 0.0 {
+            continue;
+        }
+        c.depth = c.depth.min(depenetration(bodies, c, old_limit));
+        if c.depth <= 0.0 {
             continue;
         }
         push_out(bodies, c, w);
@@ -390,8 +396,7 @@ pub(crate) fn push_apart(
         // jelly, walking into one), like the resting impulses.
         // Between two rigid sides (balls) it stays a pure correction, as it is without XPBD
         // bodies in the world: four balls placed overlapping flew apart at 16 m/s (+893 %).
-        let soft = |s: Side| matches!(s, Side::Particle(..) | Side::Triangle(..));
-        if !(soft(c.a) || soft(c.b)) {
+        if !(is_soft(c.a) || is_soft(c.b)) {
             c.pushed += c.depth;
             continue;
         }
@@ -404,6 +409,27 @@ pub(crate) fn push_apart(
         }
         c.pushed += c.depth;
     }
+}
+
+/// Whether a side is particles of a soft body or cloth.
+fn is_soft(s: Side) -> bool {
+    matches!(s, Side::Particle(..) | Side::Triangle(..))
+}
+
+/// How far a contact may still be pushed apart in this substep: all that the substep's own
+/// motion pressed in, plus `old_limit` of an older overlap. Everything pushed inside the solve
+/// becomes velocity, and an old overlap pushed out at once flung what it separated: a ball placed
+/// with its centre inside a jelly cube gained +150 %, and in a heap of overloaded jelly balls,
+/// tangled, 9 cm pushes each substep threw particles out at 20 m/s. Against a static collider or
+/// the kinematic capsule every overlap goes at once: neither yields, and a particle left inside
+/// the capsule is stepped on. Between two balls the push is no velocity, so it is not limited.
+fn depenetration(bodies: &[Body], c: &Contact, old_limit: f32) -> f32 {
+    let kinematic = |s: Side| matches!(s, Side::Static(_) | Side::Capsule(_));
+    if kinematic(c.a) || kinematic(c.b) || !(is_soft(c.a) || is_soft(c.b)) {
+        return f32::INFINITY;
+    }
+    let closing = -(displacement(bodies, c.a) - displacement(bodies, c.b)).dot(c.normal);
+    closing.max(0.0) + old_limit - c.pushed
 }
 
 /// Stage 6: every contact still overlapping after integration loses its approaching normal

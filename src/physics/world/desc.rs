@@ -225,6 +225,12 @@ pub struct WorldConfig {
     /// more than `step.substeps` until its stiffest spring is within the stable ratio (see
     /// [`super::World::step`]), up to this. At or below `step.substeps` nothing is raised.
     pub max_substeps: u32,
+    /// Fastest that an overlap already there when a substep starts is pushed apart, m/s (XPBD,
+    /// between two moving bodies). What the substep's own motion pressed in goes back at once;
+    /// an older overlap (a ball placed inside a jelly, bodies tangled in an overloaded heap)
+    /// goes back at this speed, so the push cannot fling what it separates.
+    /// `f32::INFINITY` pushes every overlap out at once.
+    pub depenetration_speed: f32,
 }
 
 impl Default for WorldConfig {
@@ -239,6 +245,7 @@ impl Default for WorldConfig {
             sleep_time: Some(0.5),
             quadtree: QuadtreeDesc::default(),
             max_substeps: 32,
+            depenetration_speed: 0.5,
         }
     }
 }

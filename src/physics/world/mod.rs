@@ -546,6 +546,14 @@ fn validate(config: &WorldConfig) -> Result<(), WorldError> {
             "between 1 and 1000",
         ));
     }
+    let depenetration = config.depenetration_speed;
+    if depenetration.is_nan() || depenetration <= 0.0 {
+        return Err(WorldError::invalid(
+            "depenetration_speed",
+            depenetration,
+            "> 0 m/s (infinity for no limit)",
+        ));
+    }
     if config.collision_iterations == 0 || config.resting_iterations == 0 {
         return Err(WorldError::InvalidDesc {
             what: "collision and resting iterations must be >= 1",

@@ -32,7 +32,8 @@ impl World {
     ///    ballistically in sub-moves against the static colliders, the capsule along its velocity.
     ///    With XPBD every contact is pushed apart between the forward and the backward spring
     ///    sweep, so the springs answer the push within the same solve; the push is part of the
-    ///    substep's motion, so velocities are the motion.
+    ///    substep's motion, so velocities are the motion; between two moving bodies an overlap
+    ///    older than the substep goes back at no more than `depenetration_speed`.
     /// 6. **Resting contacts**: whatever still approaches loses that speed (fully inelastic) with
     ///    Coulomb friction, and what the solve pushed apart leaves no faster than its restitution
     ///    allows; without XPBD overlaps are pushed apart here too. Static contacts get a last
@@ -425,7 +426,14 @@ impl World {
             self.each_xpbd(|s, _| s.xpbd_sweep(true));
             if contacts {
                 self.each_xpbd(|s, m| s.xpbd_positions_out(m));
-                push_apart(&mut self.contacts, &mut self.bodies, &self.statics, h);
+                let limit = self.config.depenetration_speed * h;
+                push_apart(
+                    &mut self.contacts,
+                    &mut self.bodies,
+                    &self.statics,
+                    h,
+                    limit,
+                );
                 self.hold_volume_floors(h);
                 self.each_xpbd(|s, m| s.xpbd_positions_in(m));
             }
