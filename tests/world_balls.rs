@@ -270,9 +270,10 @@ fn a_depenetration_speed_that_is_not_positive_is_refused() {
 }
 
 #[test]
-fn a_jelly_placed_deep_in_another_separates_without_a_jump() {
-    // Two game cubes of 0.5 m, the upper placed 0.25 m into the lower: pushed apart at once,
-    // the energy rose by 44 %; eased apart, by 9 % (again the springs making room).
+fn a_jelly_placed_with_its_skin_in_another_separates_without_a_jump() {
+    // Two game cubes of 0.5 m, the upper one's bottom face on the lower one's top (their 2 cm
+    // skins overlap by 4 cm): pushed apart at once, the energy rose by 44 %; eased apart, by 9 %
+    // (the springs making room). Deeper overlaps still gain far more (see the README).
     let mut world = world_with_ground(WorldConfig::default(), Material::DEFAULT);
     for (x, y) in [(0.0, 0.5 * 0.5 + LIFT), (0.05, 0.771)] {
         let desc = jelly_cube_desc(0.5, Vec3::new(x, y, 0.0), Vec3::ZERO, 1500.0);
