@@ -282,3 +282,36 @@ fn a_jelly_placed_with_its_skin_in_another_separates_without_a_jump() {
     let (gain, _) = run(world, &[], 0.0, 180);
     assert!(gain < 0.15, "the energy rose by {:.1} %", 100.0 * gain);
 }
+
+#[test]
+fn a_big_ball_placed_inside_a_jelly_never_jumps() {
+    // A 10 kg ball of 0.3 m placed at the centre of a 0.6 m cube, 6 s. Once the jelly slept, the
+    // ball was alone awake, its overlaps went to the resting pass, and that pushed them all out
+    // at once: the ball moved 0.38 m in one step and the energy rose by 96 %.
+    let mut world = world_with_ground(WorldConfig::default(), Material::DEFAULT);
+    let centre = Vec3::new(0.0, 0.3 + LIFT, 0.0);
+    let desc = jelly_cube_desc(0.6, centre, Vec3::ZERO, 1500.0);
+    wobble::game::add_jelly(&mut world, &desc).expect("jelly");
+    let ball = SphereDesc {
+        // A little off the middle, as a hand places it.
+        position: centre + Vec3::new(0.03, 0.0, 0.02),
+        velocity: Vec3::ZERO,
+        radius: 0.3,
+        mass: 10.0,
+        material: Material::DEFAULT,
+    };
+    let balls = [world.add_sphere(&ball).expect("ball")];
+    let start = world.energy();
+    let (mut most, mut jump) = (start, 0.0f32);
+    let mut last = world.position_velocity(balls[0]).expect("ball").0;
+    for _ in 0..360 {
+        world.step(DT).expect("step");
+        most = most.max(world.energy());
+        let at = world.position_velocity(balls[0]).expect("ball").0;
+        jump = jump.max((at - last).length());
+        last = at;
+    }
+    assert!(jump < 0.05, "the ball moved {jump:.3} m in one step");
+    let gain = (most - start) / start;
+    assert!(gain < 0.2, "the energy rose by {:.1} %", 100.0 * gain);
+}

@@ -436,7 +436,8 @@ fn depenetration(bodies: &[Body], c: &Contact, old_limit: f32) -> f32 {
 /// velocity (fully inelastic, an impulse accumulated over the passes that never pulls), then
 /// Coulomb friction acts with the normal impulse that took; a last pass puts back what is still
 /// inside a static collider. With `shift_out` (no push inside the spring solve) overlaps are also
-/// pushed apart here; after the solve, that push stored spring energy the next solve released
+/// pushed apart here, an old one between two moving bodies by at most `old_limit` per pass (as in
+/// [`push_apart`]); after the solve, that push stored spring energy the next solve released
 /// (a landing stack of five gained 0.23 %), so with XPBD what is left waits for the next
 /// substep's solve. Returns the corrections made.
 pub(crate) fn solve_resting(
@@ -445,7 +446,7 @@ pub(crate) fn solve_resting(
     statics: &[StaticCollider],
     iterations: u32,
     h: f32,
-    shift_out: bool,
+    (shift_out, old_limit): (bool, f32),
 ) -> u64 {
     let mut count = 0;
     for pass in 0..iterations {
@@ -460,8 +461,16 @@ pub(crate) fn solve_resting(
             if w <= 0.0 {
                 continue;
             }
+            let mut eased = 0.0;
             if touching && shift_out {
-                push_out(bodies, c, w);
+                // An old overlap is eased out here too (each pass may take `old_limit`): with
+                // only a ball awake in a sleeping jelly, all its overlaps went at once and a
+                // 10 kg ball placed inside a 0.6 m cube moved 0.38 m in one step (+96 %).
+                let depth = c.depth.min(depenetration(bodies, c, old_limit));
+                if depth > 0.0 {
+                    push_out(bodies, &Contact { depth, ..*c }, w);
+                    eased = depth;
+                }
             }
             // Projected Gauss-Seidel on the accumulated impulse: a later pass takes back what
             // an earlier one gave where another contact has since stopped the approach. Two
@@ -480,8 +489,14 @@ pub(crate) fn solve_resting(
                 // The positional push acts like an impulse of depth / (h w) for friction's bound.
                 friction(bodies, c, c.material.friction * (jn + depth / (h * w)));
             }
+            // Counted against the limit of the next pass (reset below: nothing was pushed inside
+            // a solve).
+            c.pushed += eased;
             count += u64::from(touching);
         }
+    }
+    if shift_out {
+        contacts.iter_mut().for_each(|c| c.pushed = 0.0);
     }
     // The push inside the spring solve is part of the substep's motion, so it leaves its
     // distance over h as separating speed (1 mm is 0.5 m/s): what was pushed leaves at no more

@@ -174,7 +174,7 @@ impl World {
             &self.statics,
             self.config.resting_iterations,
             h,
-            shift_out,
+            (shift_out, self.config.depenetration_speed * h),
         );
     }
 
