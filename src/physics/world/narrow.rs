@@ -252,8 +252,9 @@ fn side_of(body: &Body, index: u32) -> Side {
 /// every contact this way). A particle the search found clear of `j` by more than the reach is
 /// not searched again until its own motion and the farthest any particle of `j` moved since
 /// could have closed the clearance (what they moved, not the bound `motion` per substep: a
-/// jiggling heap moves a few times less than its fastest particle allows). Only a particle that
-/// slid to the face's border or ran out of clearance searches.
+/// jiggling heap moves a few times less than its fastest particle allows), unless it is found
+/// inside `j`. Only a particle that slid to the face's border, ran out of clearance or is
+/// inside searches.
 fn particles_vs_surface(
     out: &mut Vec<Contact>,
     bodies: &[Body],
@@ -276,7 +277,13 @@ fn particles_vs_surface(
         let Some(&x) = di.pred.get(p as usize) else {
             continue;
         };
-        if c.triangle == NO_TRIANGLE && dj.moved + f64::from((x - c.at).length()) < c.clear_until {
+        // "Inside" is tested by face planes, which a dented body's motion can turn about a
+        // point that stays well clear of its surface (a particle 7 cm inside a cube of a
+        // forming heap, with no contact): a clear particle is skipped only while not inside.
+        if c.triangle == NO_TRIANGLE
+            && dj.moved + f64::from((x - c.at).length()) < c.clear_until
+            && !inside_soft(dj, x)
+        {
             continue;
         }
         let (still, last) = on_face(dj, c.triangle, x, gap);
@@ -319,8 +326,14 @@ fn touch(d: &Deformable, x: Vec3, gap: f32, slack: f32, last: f32) -> Touch {
     if x.cmplt(lo - pad).any() || x.cmpgt(hi + pad).any() {
         return Touch::Clear(slack);
     }
-    // Widened past the nearest search's tie tolerance, so the last face and its ties stay in.
-    let found = d.tree.nearest(x, (gap + slack).min(last * (1.0 + 1e-3)));
+    // Widened past the nearest search's tie tolerance, so the last face and its ties stay in;
+    // searched again unbounded when that finds nothing: for a particle 2.4e-5 m from its last
+    // face, 5 m up, f32 rounding is more than the widening, and a touching particle was let go.
+    let bounded = (gap + slack).min(last * (1.0 + 1e-3));
+    let mut found = d.tree.nearest(x, bounded);
+    if found.is_none() && bounded < gap + slack {
+        found = d.tree.nearest(x, gap + slack);
+    }
     if let Some((d2, tri)) = found {
         if d2 <= gap * gap {
             return Touch::Contact(tri);
