@@ -55,6 +55,7 @@ pub struct ColliderHandle(u32);
 /// ```
 /// use glam::Vec3;
 /// use wobble::physics::world::{Material, PlaneDesc, SphereDesc, World, WorldConfig};
+/// use wobble::scene::{JellyDesc, JellyShape, NormalMode};
 /// let mut world = World::new(WorldConfig::default())?;
 /// world.add_plane(&PlaneDesc { normal: Vec3::Y, offset: 0.0, material: Material::DEFAULT })?;
 /// let ball = world.add_sphere(&SphereDesc {
@@ -64,12 +65,31 @@ pub struct ColliderHandle(u32);
 ///     mass: 0.5,
 ///     material: Material::DEFAULT,
 /// })?;
+/// // The game's jelly cube, 0.5 m, dropped from a little above the ground.
+/// let jelly = wobble::game::add_jelly(&mut world, &JellyDesc {
+///     shape: Some(JellyShape::Cube),
+///     mesh: None,
+///     node: None,
+///     open: false,
+///     centre: [1.0, 0.4, 0.0],
+///     size: 0.5,
+///     color: [0.9, 0.3, 0.4],
+///     normals: NormalMode::Face,
+///     crease_degrees: 60.0,
+///     stiffness: 1500.0,
+///     velocity: [0.0; 3],
+/// })?;
 /// for _ in 0..120 {
 ///     world.step(1.0 / 60.0)?;
 /// }
 /// let (centre, _) = world.position_velocity(ball)?;
 /// assert!((centre.y - 0.1).abs() < 1e-3);
 /// assert!(world.is_asleep(ball)?);
+/// // Its particles rest on their 2 cm skin, none below the ground.
+/// let lowest = world.mesh(jelly.handle)?.particles.pos.iter().map(|p| p.y).fold(f32::MAX, f32::min);
+/// assert!((0.0..0.03).contains(&lowest), "lowest particle at {lowest}");
+/// // No stiff body wanted more substeps than the cap allowed.
+/// assert!(world.stats().substeps_wanted <= world.stats().substeps);
 /// # Ok::<(), wobble::physics::world::WorldError>(())
 /// ```
 #[derive(Debug, Clone)]
